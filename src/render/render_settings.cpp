@@ -1,0 +1,51 @@
+#include "render/render_settings.hpp"
+
+namespace skin {
+
+const char* techniqueName(Technique t) {
+  switch (t) {
+    case Technique::kTextureSpace:
+      return "texture-space";
+    case Technique::kPlain:
+      return "plain";
+  }
+  return "?";
+}
+
+bool parseTechnique(const std::string& text, Technique* out) {
+  if (text == "texture-space") {
+    *out = Technique::kTextureSpace;
+  } else if (text == "plain") {
+    *out = Technique::kPlain;
+  } else {
+    return false;
+  }
+  return true;
+}
+
+const char* lightMapFormatPreferenceName(LightMapFormatPreference f) {
+  switch (f) {
+    case LightMapFormatPreference::kAuto:
+      return "auto";
+    case LightMapFormatPreference::kRgba16f:
+      return "rgba16f";
+    case LightMapFormatPreference::kRgba8:
+      return "rgba8";
+  }
+  return "?";
+}
+
+bool parseLightMapFormatPreference(const std::string& text, LightMapFormatPreference* out) {
+  if (text == "auto") {
+    *out = LightMapFormatPreference::kAuto;
+  } else if (text == "rgba16f") {
+    *out = LightMapFormatPreference::kRgba16f;
+  } else if (text == "rgba8") {
+    *out = LightMapFormatPreference::kRgba8;
+  } else {
+    return false;
+  }
+  return true;
+}
+
+}  // namespace skin

@@ -1,0 +1,35 @@
+// What the user (CLI, board preset, quality switch) asks the renderer for. The frame plan is
+// derived from these settings plus the scene; passes never read the settings directly.
+#pragma once
+
+#include <string>
+
+namespace skin {
+
+enum class Technique { kTextureSpace, kPlain };
+enum class LightMapFormatPreference { kAuto, kRgba16f, kRgba8 };
+
+const char* techniqueName(Technique t);
+bool parseTechnique(const std::string& text, Technique* out);
+const char* lightMapFormatPreferenceName(LightMapFormatPreference f);
+bool parseLightMapFormatPreference(const std::string& text, LightMapFormatPreference* out);
+
+struct RenderSettings {
+  Technique technique = Technique::kTextureSpace;
+  int width = 800;
+  int height = 480;
+  int light_map_size = 1024;  // texels per side, square
+  LightMapFormatPreference light_map_format = LightMapFormatPreference::kAuto;
+  int blur_passes = 4;
+  int poisson_taps = 12;      // taps on the disc, the centre tap not counted
+  int shadow_map_size = 1024;
+  bool dilation = true;       // first blur pass dilates across chart borders
+  int dilation_texels = 4;    // how far outside a chart the dilation reaches
+  // Scale on the blur radii fitted to the skin profile (1 = physically fitted).
+  float blur_radius_scale = 1.0f;
+  // Translucent hair shadows (issue: hair) and culling/LOD (issue: early-z) are added here as
+  // the passes that use them land.
+  bool hair_shadows = true;
+};
+
+}  // namespace skin

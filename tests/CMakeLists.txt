@@ -1,0 +1,35 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# skin_add_test(NAME SOURCES ... LIBS ... [GL])
+# GL tests run once per headless platform: EGL always, OSMesa when it was built. The platform
+# reaches the test through SKIN_TEST_PLATFORM (see gl_test_env.hpp).
+function(skin_add_test name)
+  cmake_parse_arguments(T "GL" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_options(${name} PRIVATE ${SKIN_WARNINGS})
+  target_compile_definitions(${name} PRIVATE
+    SKIN_SHARED_ASSETS="${CMAKE_SOURCE_DIR}/../shared/assets"
+    SKIN_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    SKINRENDER_EXE="$<TARGET_FILE:skinrender>")
+  if(T_GL)
+    set(platforms egl)
+    if(OSMESA_FOUND)
+      list(APPEND platforms osmesa)
+    endif()
+    foreach(p ${platforms})
+      gtest_discover_tests(${name} TEST_PREFIX "${p}." PROPERTIES ENVIRONMENT
+                           "SKIN_TEST_PLATFORM=${p}" DISCOVERY_TIMEOUT 60)
+    endforeach()
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  endif()
+endfunction()
+
+# Each concern keeps its own list of tests in a fragment beside this file.
+file(GLOB SKIN_TEST_FRAGMENTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)
+foreach(fragment ${SKIN_TEST_FRAGMENTS})
+  include(${fragment})
+endforeach()
