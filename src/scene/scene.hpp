@@ -58,6 +58,8 @@ struct Material {
   float specular_intensity = 0.35f;  // F0-like scale of the specular lobe (skin is ~0.028)
   std::optional<Image> specular_map;   // optional: red channel scales the specular intensity
   std::optional<Image> kernel_size_map;  // 8-bit, red channel; see KernelSizeMap
+  std::optional<Image> occlusion_map;    // linear, red channel (glTF occlusionTexture)
+  float occlusion_strength = 1.0f;
   float alpha_cutoff = 0.5f;
 };
 
@@ -90,6 +92,8 @@ struct Scene {
   std::vector<SceneObject> objects;
   std::vector<DirectionalLight> lights;
   Camera camera;
+  // False: `camera` is a placeholder and the renderer frames worldBounds() itself.
+  bool camera_from_file = false;
 };
 
 // Axis-aligned bounds in world space over every object.
