@@ -74,8 +74,19 @@ target_link_libraries(skin_scene PUBLIC glm::glm TinyGLTF PkgConfig::STB nlohman
 target_compile_options(skin_scene PRIVATE ${SKIN_WARNINGS})
 
 # Board configs and quality presets (JSON, nlohmann-json); no GL.
+# The shipped board_configs/*.json are embedded so `--board NAME` works from any folder.
 file(GLOB SKIN_CONFIG_SRC CONFIGURE_DEPENDS src/config/*.cpp)
-add_library(skin_config STATIC ${SKIN_CONFIG_SRC} src/render/render_settings.cpp)
+file(GLOB SKIN_BOARD_CONFIGS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/board_configs/*.json)
+set(SKIN_BOARD_CONFIG_CPP ${CMAKE_BINARY_DIR}/generated/embedded_board_configs.cpp)
+add_custom_command(
+  OUTPUT ${SKIN_BOARD_CONFIG_CPP}
+  COMMAND Python3::Interpreter ${CMAKE_SOURCE_DIR}/cmake/embed_board_configs.py
+          ${SKIN_BOARD_CONFIG_CPP} ${SKIN_BOARD_CONFIGS}
+  DEPENDS ${SKIN_BOARD_CONFIGS} ${CMAKE_SOURCE_DIR}/cmake/embed_board_configs.py
+  COMMENT "Embedding board_configs/ into the binary"
+  VERBATIM)
+add_library(skin_config STATIC ${SKIN_CONFIG_SRC} src/render/render_settings.cpp
+                               ${SKIN_BOARD_CONFIG_CPP})
 target_include_directories(skin_config PUBLIC src)
 target_link_libraries(skin_config PUBLIC glm::glm nlohmann_json::nlohmann_json)
 target_compile_options(skin_config PRIVATE ${SKIN_WARNINGS})

@@ -30,6 +30,14 @@ struct RenderSettings {
   // Translucent hair shadows (issue: hair) and culling/LOD (issue: early-z) are added here as
   // the passes that use them land.
   bool hair_shadows = true;
+  // Distance LOD (board presets, src/config/): beyond lod_medium_distance_m the blur runs
+  // lod_medium_blur_passes; beyond lod_far_distance_m the previous light map is reused. A level
+  // is left only once the camera is lod_hysteresis (a fraction of the threshold) back inside it.
+  // The defaults lie beyond any kiosk camera distance, i.e. LOD off.
+  float lod_medium_distance_m = 1000.0f;
+  float lod_far_distance_m = 1000.0f;
+  int lod_medium_blur_passes = 4;
+  float lod_hysteresis = 0.1f;
 };
 
 }  // namespace skin

@@ -1,0 +1,605 @@
+#include "config/board_config.hpp"
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <regex>
+#include <set>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+namespace skin {
+
+const char* eglPlatformPreferenceName(EglPlatformPreference p) {
+  switch (p) {
+    case EglPlatformPreference::kAuto:
+      return "auto";
+    case EglPlatformPreference::kEgl:
+      return "egl";
+    case EglPlatformPreference::kOsmesa:
+      return "osmesa";
+  }
+  return "?";
+}
+
+const char* gpioBiasName(GpioBias b) {
+  switch (b) {
+    case GpioBias::kAsIs:
+      return "as-is";
+    case GpioBias::kDisabled:
+      return "disabled";
+    case GpioBias::kPullUp:
+      return "pull-up";
+    case GpioBias::kPullDown:
+      return "pull-down";
+  }
+  return "?";
+}
+
+std::string GpioLineRef::describe() const {
+  return by_name ? "\"" + name + "\"" : std::to_string(offset);
+}
+
+namespace {
+
+// ordered_json keeps the file's key order, so presets list in the order the author wrote them.
+using Json = nlohmann::ordered_json;
+
+// Ranges of the schema, shared by the checks and the messages (board_configs/README.md lists
+// the same numbers).
+constexpr int kMinMapSize = 64;
+constexpr int kMaxLightMapSize = 8192;
+constexpr int kMaxMaxLightMapSize = 16384;
+constexpr int kMaxShadowMapSize = 8192;
+constexpr int kMaxBlurPasses = 16;
+constexpr int kMaxPoissonTaps = 64;
+constexpr int kMaxOutputSize = 8192;
+constexpr int kMaxTargetFps = 240;
+constexpr double kMaxDistanceM = 1000.0;
+constexpr double kMaxHysteresis = 0.5;
+constexpr int kMaxDebounceMs = 1000;
+constexpr int kMaxLineOffset = 65535;
+constexpr int kMaxSwitchLines = 2;
+
+std::string joinPath(const std::string& path, const std::string& key) {
+  return path.empty() ? key : path + "." + key;
+}
+
+std::string join(const std::vector<std::string>& items, const char* sep = ", ") {
+  std::string out;
+  for (const std::string& item : items) {
+    if (!out.empty()) out += sep;
+    out += item;
+  }
+  return out;
+}
+
+std::string formatNumber(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+// A value as it appears in the file, shortened so the error stays one line.
+std::string shown(const Json& j) {
+  std::string text = j.dump();
+  if (text.size() > 40) text = text.substr(0, 37) + "...";
+  return text;
+}
+
+bool isPowerOfTwo(int v) {
+  return v > 0 && (v & (v - 1)) == 0;
+}
+
+int floorPowerOfTwo(int v) {
+  int p = 1;
+  while (p <= v / 2) p *= 2;
+  return p;
+}
+
+// Walks one document; every failure is a ConfigError "<source>: <key path>: <what>".
+class SchemaReader {
+ public:
+  explicit SchemaReader(std::string source) : source_(std::move(source)) {}
+
+  [[noreturn]] void fail(const std::string& path, const std::string& what) const {
+    throw ConfigError(source_ + ": " + (path.empty() ? "" : path + ": ") + what);
+  }
+
+  void requireObject(const Json& j, const std::string& path) const {
+    if (!j.is_object()) fail(path, "expected an object, got " + typeOf(j));
+  }
+
+  // Rejects keys outside `allowed`, naming the ones that are.
+  void checkKeys(const Json& obj, const std::string& path,
+                 const std::vector<std::string>& allowed) const {
+    for (const auto& item : obj.items()) {
+      if (std::find(allowed.begin(), allowed.end(), item.key()) == allowed.end()) {
+        fail(joinPath(path, item.key()), "unknown key (allowed here: " + join(allowed) + ")");
+      }
+    }
+  }
+
+  const Json& require(const Json& obj, const std::string& path, const std::string& key,
+                      const std::string& expected) const {
+    auto it = obj.find(key);
+    if (it == obj.end()) fail(joinPath(path, key), "missing required key (" + expected + ")");
+    return *it;
+  }
+
+  int getInt(const Json& obj, const std::string& path, const std::string& key, int lo,
+             int hi) const {
+    const std::string expected = "an integer in " + range(lo, hi);
+    return checkInt(require(obj, path, key, expected), joinPath(path, key), lo, hi);
+  }
+
+  int getIntOr(const Json& obj, const std::string& path, const std::string& key, int lo, int hi,
+               int fallback) const {
+    auto it = obj.find(key);
+    return it == obj.end() ? fallback : checkInt(*it, joinPath(path, key), lo, hi);
+  }
+
+  int checkInt(const Json& j, const std::string& path, int lo, int hi) const {
+    if (!j.is_number_integer())
+      fail(path, "expected an integer in " + range(lo, hi) + ", got " + typeOf(j) + " " + shown(j));
+    const long long v = j.get<long long>();
+    if (v < lo || v > hi) fail(path, shown(j) + " is out of range " + range(lo, hi));
+    return static_cast<int>(v);
+  }
+
+  // Texture sizes: a power of two so mip chains and the blur's texel steps stay exact.
+  int getPowerOfTwo(const Json& obj, const std::string& path, const std::string& key, int lo,
+                    int hi) const {
+    const std::string expected = "a power of two in " + range(lo, hi);
+    const Json& j = require(obj, path, key, expected);
+    const int v = checkInt(j, joinPath(path, key), lo, hi);
+    if (!isPowerOfTwo(v)) fail(joinPath(path, key), shown(j) + " is not " + expected);
+    return v;
+  }
+
+  float getNumber(const Json& obj, const std::string& path, const std::string& key, double lo,
+                  double hi) const {
+    const std::string r = "[" + formatNumber(lo) + ", " + formatNumber(hi) + "]";
+    const Json& j = require(obj, path, key, "a number in " + r);
+    if (!j.is_number()) {
+      fail(joinPath(path, key),
+           "expected a number in " + r + ", got " + typeOf(j) + " " + shown(j));
+    }
+    const double v = j.get<double>();
+    if (!(v >= lo && v <= hi)) fail(joinPath(path, key), shown(j) + " is out of range " + r);
+    return static_cast<float>(v);
+  }
+
+  bool getBool(const Json& obj, const std::string& path, const std::string& key) const {
+    return checkBool(require(obj, path, key, "true or false"), joinPath(path, key));
+  }
+
+  bool getBoolOr(const Json& obj, const std::string& path, const std::string& key,
+                 bool fallback) const {
+    auto it = obj.find(key);
+    return it == obj.end() ? fallback : checkBool(*it, joinPath(path, key));
+  }
+
+  bool checkBool(const Json& j, const std::string& path) const {
+    if (!j.is_boolean()) fail(path, "expected true or false, got " + typeOf(j) + " " + shown(j));
+    return j.get<bool>();
+  }
+
+  std::string getString(const Json& obj, const std::string& path, const std::string& key) const {
+    return checkString(require(obj, path, key, "a string"), joinPath(path, key));
+  }
+
+  std::string getStringOr(const Json& obj, const std::string& path, const std::string& key,
+                          const std::string& fallback) const {
+    auto it = obj.find(key);
+    return it == obj.end() ? fallback : checkString(*it, joinPath(path, key));
+  }
+
+  std::string checkString(const Json& j, const std::string& path) const {
+    if (!j.is_string()) fail(path, "expected a string, got " + typeOf(j) + " " + shown(j));
+    return j.get<std::string>();
+  }
+
+  // A string from a closed set; returns its index in `choices`.
+  size_t getChoice(const Json& obj, const std::string& path, const std::string& key,
+                   const std::vector<std::string>& choices, const std::string* fallback) const {
+    const std::string expected = "one of " + join(choices);
+    auto it = obj.find(key);
+    std::string text;
+    if (it == obj.end()) {
+      if (fallback == nullptr) fail(joinPath(path, key), "missing required key (" + expected + ")");
+      text = *fallback;
+    } else {
+      text = checkString(*it, joinPath(path, key));
+    }
+    auto found = std::find(choices.begin(), choices.end(), text);
+    if (found == choices.end())
+      fail(joinPath(path, key), shown(Json(text)) + " is not " + expected);
+    return static_cast<size_t>(found - choices.begin());
+  }
+
+  std::vector<std::string> getStringList(const Json& obj, const std::string& path,
+                                         const std::string& key, bool required) const {
+    auto it = obj.find(key);
+    if (it == obj.end()) {
+      if (required) fail(joinPath(path, key), "missing required key (an array of strings)");
+      return {};
+    }
+    if (!it->is_array()) {
+      fail(joinPath(path, key), "expected an array of strings, got " + typeOf(*it));
+    }
+    std::vector<std::string> out;
+    for (size_t i = 0; i < it->size(); ++i) {
+      out.push_back(checkString((*it)[i], joinPath(path, key) + "[" + std::to_string(i) + "]"));
+    }
+    return out;
+  }
+
+  static std::string range(long long lo, long long hi) {
+    return "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  }
+
+  static std::string typeOf(const Json& j) {
+    if (j.is_number_float()) return "a fractional number";
+    if (j.is_number()) return "a number";
+    if (j.is_string()) return "a string";
+    if (j.is_boolean()) return "a boolean";
+    if (j.is_null()) return "null";
+    if (j.is_array()) return "an array";
+    return "an object";
+  }
+
+ private:
+  std::string source_;
+};
+
+// nlohmann keeps the last of two equal keys silently; a board file with a key written twice is
+// almost always an edit gone wrong, so it is rejected while parsing.
+Json parseRejectingDuplicates(const std::string& text, const SchemaReader& reader) {
+  struct Level {
+    bool is_object;
+    std::string path;
+    std::set<std::string> keys;
+    std::string last_key;
+  };
+  std::vector<Level> stack;
+  auto childPath = [&stack]() -> std::string {
+    if (stack.empty()) return "";
+    const Level& parent = stack.back();
+    return parent.is_object ? joinPath(parent.path, parent.last_key) : parent.path + "[]";
+  };
+  Json::parser_callback_t callback = [&](int, Json::parse_event_t event, Json& parsed) {
+    switch (event) {
+      case Json::parse_event_t::object_start:
+        stack.push_back({true, childPath(), {}, {}});
+        break;
+      case Json::parse_event_t::array_start:
+        stack.push_back({false, childPath(), {}, {}});
+        break;
+      case Json::parse_event_t::object_end:
+      case Json::parse_event_t::array_end:
+        if (!stack.empty()) stack.pop_back();
+        break;
+      case Json::parse_event_t::key: {
+        Level& level = stack.back();
+        level.last_key = parsed.get<std::string>();
+        if (!level.keys.insert(level.last_key).second) {
+          reader.fail(joinPath(level.path, level.last_key), "key appears twice in one object");
+        }
+        break;
+      }
+      case Json::parse_event_t::value:
+        break;
+    }
+    return true;
+  };
+  try {
+    return Json::parse(text, callback);
+  } catch (const Json::parse_error& e) {
+    // e.what() is "[json.exception.parse_error.101] parse error at line 3, column 5: ..."
+    std::string what = e.what();
+    const size_t close = what.find("] ");
+    if (close != std::string::npos) what = what.substr(close + 2);
+    reader.fail("", "invalid JSON: " + what);
+  }
+}
+
+// Does a provenance entry ("presets.*.blur_passes", "output.width") name a key in the file?
+bool pathExists(const Json& node, const std::vector<std::string>& parts, size_t i) {
+  if (i == parts.size()) return true;
+  if (!node.is_object()) return false;
+  if (parts[i] == "*") {
+    if (node.empty()) return false;
+    for (const auto& item : node.items()) {
+      if (!pathExists(item.value(), parts, i + 1)) return false;
+    }
+    return true;
+  }
+  auto it = node.find(parts[i]);
+  return it != node.end() && pathExists(*it, parts, i + 1);
+}
+
+std::vector<std::string> splitPath(const std::string& path) {
+  std::vector<std::string> parts;
+  std::stringstream in(path);
+  std::string part;
+  while (std::getline(in, part, '.')) parts.push_back(part);
+  return parts;
+}
+
+QualityPreset readPreset(const SchemaReader& r, const Json& j, const std::string& path,
+                         const std::string& name, int max_light_map_size) {
+  r.requireObject(j, path);
+  r.checkKeys(j, path,
+              {"light_map_size", "blur_passes", "poisson_taps", "shadow_map_size", "hair_shadows",
+               "dilation", "lod"});
+  QualityPreset p;
+  p.name = name;
+  p.light_map_size = r.getPowerOfTwo(j, path, "light_map_size", kMinMapSize, kMaxLightMapSize);
+  if (p.light_map_size > max_light_map_size) {
+    r.fail(joinPath(path, "light_map_size"), std::to_string(p.light_map_size) +
+                                                 " exceeds max_light_map_size " +
+                                                 std::to_string(max_light_map_size));
+  }
+  p.blur_passes = r.getInt(j, path, "blur_passes", 0, kMaxBlurPasses);
+  p.poisson_taps = r.getInt(j, path, "poisson_taps", 1, kMaxPoissonTaps);
+  p.shadow_map_size = r.getPowerOfTwo(j, path, "shadow_map_size", kMinMapSize, kMaxShadowMapSize);
+  p.hair_shadows = r.getBool(j, path, "hair_shadows");
+  p.dilation = r.getBool(j, path, "dilation");
+
+  const std::string lod_path = joinPath(path, "lod");
+  const Json& lod = r.require(j, path, "lod", "an object");
+  r.requireObject(lod, lod_path);
+  r.checkKeys(lod, lod_path,
+              {"medium_distance_m", "far_distance_m", "medium_blur_passes", "hysteresis"});
+  p.lod.medium_distance_m = r.getNumber(lod, lod_path, "medium_distance_m", 0.0, kMaxDistanceM);
+  p.lod.far_distance_m =
+      r.getNumber(lod, lod_path, "far_distance_m", p.lod.medium_distance_m, kMaxDistanceM);
+  // The cheaper level must be cheaper: at most the preset's own pass count.
+  p.lod.medium_blur_passes = r.getInt(lod, lod_path, "medium_blur_passes", 0, p.blur_passes);
+  p.lod.hysteresis = r.getNumber(lod, lod_path, "hysteresis", 0.0, kMaxHysteresis);
+  return p;
+}
+
+GpioLineRef readLine(const SchemaReader& r, const Json& j, const std::string& path) {
+  GpioLineRef line;
+  if (j.is_string()) {
+    line.by_name = true;
+    line.name = j.get<std::string>();
+    if (line.name.empty()) r.fail(path, "line name is empty");
+  } else if (j.is_number_integer()) {
+    line.offset = static_cast<unsigned>(r.checkInt(j, path, 0, kMaxLineOffset));
+  } else {
+    r.fail(path, "expected a line offset (integer in " + SchemaReader::range(0, kMaxLineOffset) +
+                     ") or a line name (string), got " + SchemaReader::typeOf(j) + " " + shown(j));
+  }
+  return line;
+}
+
+QualitySwitchWiring readSwitch(const SchemaReader& r, const Json& j, const std::string& path,
+                               const BoardConfig& board) {
+  r.requireObject(j, path);
+  r.checkKeys(j, path,
+              {"enabled", "chip", "lines", "active_low", "bias", "debounce_ms", "positions"});
+  QualitySwitchWiring w;
+  w.enabled = r.getBoolOr(j, path, "enabled", true);
+  w.chip = r.getStringOr(j, path, "chip", "");
+
+  const std::string lines_path = joinPath(path, "lines");
+  const Json& lines = r.require(j, path, "lines", "an array of 1 or 2 line offsets or names");
+  if (!lines.is_array() || lines.empty() || lines.size() > kMaxSwitchLines) {
+    r.fail(lines_path, "expected an array of 1 or 2 line offsets or names, got " +
+                           (lines.is_array() ? std::to_string(lines.size()) + " entries"
+                                             : SchemaReader::typeOf(lines)));
+  }
+  for (size_t i = 0; i < lines.size(); ++i) {
+    w.lines.push_back(readLine(r, lines[i], lines_path + "[" + std::to_string(i) + "]"));
+    if (!w.lines.back().by_name && w.chip.empty()) {
+      r.fail(joinPath(path, "chip"), "missing required key (a chip name, path or label: line " +
+                                         w.lines.back().describe() + " is given by offset)");
+    }
+  }
+  w.active_low = r.getBoolOr(j, path, "active_low", false);
+  static const std::string kAsIs = "as-is";
+  w.bias = static_cast<GpioBias>(
+      r.getChoice(j, path, "bias", {"as-is", "disabled", "pull-up", "pull-down"}, &kAsIs));
+  w.debounce_ms = r.getIntOr(j, path, "debounce_ms", 0, kMaxDebounceMs, 20);
+
+  const std::string pos_path = joinPath(path, "positions");
+  w.positions = r.getStringList(j, path, "positions", true);
+  const size_t needed = size_t{1} << w.lines.size();
+  if (w.positions.size() != needed) {
+    r.fail(pos_path, std::to_string(w.positions.size()) + " entries for " +
+                         std::to_string(w.lines.size()) + " line(s); need exactly " +
+                         std::to_string(needed) + ", one preset per switch position");
+  }
+  for (size_t i = 0; i < w.positions.size(); ++i) {
+    const auto& names = board.presetNames();
+    if (std::find(names.begin(), names.end(), w.positions[i]) == names.end()) {
+      r.fail(pos_path + "[" + std::to_string(i) + "]",
+             shown(Json(w.positions[i])) + " names no preset (presets: " + join(names) + ")");
+    }
+  }
+  return w;
+}
+
+}  // namespace
+
+const QualityPreset& BoardConfig::preset(const std::string& preset_name) const {
+  for (const QualityPreset& p : presets) {
+    if (p.name == preset_name) return p;
+  }
+  throw ConfigError(source + ": board '" + name + "' has no preset '" + preset_name +
+                    "' (presets: " + join(presetNames()) + ")");
+}
+
+std::vector<std::string> BoardConfig::presetNames() const {
+  std::vector<std::string> names;
+  for (const QualityPreset& p : presets) names.push_back(p.name);
+  return names;
+}
+
+BoardConfig parseBoardConfig(const std::string& json_text, const std::string& source_name) {
+  const SchemaReader r(source_name);
+  const Json root = parseRejectingDuplicates(json_text, r);
+  r.requireObject(root, "");
+  r.checkKeys(
+      root, "",
+      {"name", "description", "egl_platform", "output", "light_map_format", "max_light_map_size",
+       "target_fps", "presets", "default_preset", "quality_switch", "provenance"});
+
+  BoardConfig b;
+  b.source = source_name;
+  b.name = r.getString(root, "", "name");
+  static const std::regex kNamePattern("[a-z0-9][a-z0-9_-]{0,63}");
+  if (!std::regex_match(b.name, kNamePattern)) {
+    r.fail("name", shown(Json(b.name)) + " is not a board name (lower-case letters, digits, - _)");
+  }
+  b.description = r.getStringOr(root, "", "description", "");
+  b.egl_platform = static_cast<EglPlatformPreference>(
+      r.getChoice(root, "", "egl_platform", {"auto", "egl", "osmesa"}, nullptr));
+
+  const Json& output = r.require(root, "", "output", "an object with width and height");
+  r.requireObject(output, "output");
+  r.checkKeys(output, "output", {"width", "height"});
+  b.output_width = r.getInt(output, "output", "width", 16, kMaxOutputSize);
+  b.output_height = r.getInt(output, "output", "height", 16, kMaxOutputSize);
+
+  b.light_map_format = static_cast<LightMapFormatPreference>(
+      r.getChoice(root, "", "light_map_format", {"auto", "rgba16f", "rgba8"}, nullptr));
+  b.max_light_map_size =
+      r.getPowerOfTwo(root, "", "max_light_map_size", kMinMapSize, kMaxMaxLightMapSize);
+  b.target_fps = r.getInt(root, "", "target_fps", 1, kMaxTargetFps);
+
+  const Json& presets = r.require(root, "", "presets", "an object of named presets");
+  r.requireObject(presets, "presets");
+  static const std::regex kPresetPattern("[a-z0-9][a-z0-9_-]{0,31}");
+  for (const auto& item : presets.items()) {
+    const std::string path = "presets." + item.key();
+    if (!std::regex_match(item.key(), kPresetPattern)) {
+      r.fail(path, "is not a preset name (lower-case letters, digits, - _; at most 32)");
+    }
+    b.presets.push_back(readPreset(r, item.value(), path, item.key(), b.max_light_map_size));
+  }
+  for (const char* required : {"low", "medium", "high"}) {
+    if (presets.find(required) == presets.end()) {
+      r.fail(std::string("presets.") + required,
+             "missing required preset (every board has low, medium and high)");
+    }
+  }
+
+  b.default_preset = r.getString(root, "", "default_preset");
+  const auto names = b.presetNames();
+  if (std::find(names.begin(), names.end(), b.default_preset) == names.end()) {
+    r.fail("default_preset",
+           shown(Json(b.default_preset)) + " names no preset (presets: " + join(names) + ")");
+  }
+
+  auto sw = root.find("quality_switch");
+  if (sw != root.end()) b.quality_switch = readSwitch(r, *sw, "quality_switch", b);
+
+  const Json& prov = r.require(root, "", "provenance",
+                               "an object: which values were verified on hardware, which are "
+                               "from datasheets");
+  r.requireObject(prov, "provenance");
+  r.checkKeys(prov, "provenance", {"verified", "datasheet", "estimated", "sources", "notes"});
+  b.provenance.verified = r.getStringList(prov, "provenance", "verified", true);
+  b.provenance.datasheet = r.getStringList(prov, "provenance", "datasheet", true);
+  b.provenance.estimated = r.getStringList(prov, "provenance", "estimated", false);
+  b.provenance.sources = r.getStringList(prov, "provenance", "sources", false);
+  b.provenance.notes = r.getStringOr(prov, "provenance", "notes", "");
+  const std::pair<const char*, const std::vector<std::string>*> lists[] = {
+      {"verified", &b.provenance.verified},
+      {"datasheet", &b.provenance.datasheet},
+      {"estimated", &b.provenance.estimated}};
+  for (const auto& [list, list_entries] : lists) {
+    const std::vector<std::string>& entries = *list_entries;
+    for (size_t i = 0; i < entries.size(); ++i) {
+      if (!pathExists(root, splitPath(entries[i]), 0)) {
+        r.fail(std::string("provenance.") + list + "[" + std::to_string(i) + "]",
+               shown(Json(entries[i])) + " names no key in this file");
+      }
+    }
+  }
+  return b;
+}
+
+BoardConfig loadBoardConfig(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ConfigError(path + ": cannot open board config: " + std::strerror(errno));
+  std::stringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw ConfigError(path + ": cannot read board config: " + std::strerror(errno));
+  return parseBoardConfig(text.str(), path);
+}
+
+void applyBoard(const BoardConfig& board, RenderSettings* settings) {
+  settings->width = board.output_width;
+  settings->height = board.output_height;
+  settings->light_map_format = board.light_map_format;
+}
+
+void applyPreset(const QualityPreset& preset, RenderSettings* settings) {
+  settings->light_map_size = preset.light_map_size;
+  settings->blur_passes = preset.blur_passes;
+  settings->poisson_taps = preset.poisson_taps;
+  settings->shadow_map_size = preset.shadow_map_size;
+  settings->hair_shadows = preset.hair_shadows;
+  settings->dilation = preset.dilation;
+  settings->lod_medium_distance_m = preset.lod.medium_distance_m;
+  settings->lod_far_distance_m = preset.lod.far_distance_m;
+  settings->lod_medium_blur_passes = preset.lod.medium_blur_passes;
+  settings->lod_hysteresis = preset.lod.hysteresis;
+}
+
+namespace {
+
+std::string onRenderer(const GpuLimits& limits) {
+  return limits.renderer.empty() ? "" : " on \"" + limits.renderer + "\"";
+}
+
+// A square map larger than GL_MAX_TEXTURE_SIZE cannot be allocated at all.
+void fitMapSize(const char* what, const std::string& owner, int* size, const GpuLimits& limits,
+                std::vector<std::string>* warnings) {
+  if (limits.max_texture_size <= 0 || *size <= limits.max_texture_size) return;
+  const int lowered = floorPowerOfTwo(limits.max_texture_size);
+  warnings->push_back(owner + ": " + what + " lowered from " + std::to_string(*size) + " to " +
+                      std::to_string(lowered) + ": GL_MAX_TEXTURE_SIZE is " +
+                      std::to_string(limits.max_texture_size) + onRenderer(limits));
+  *size = lowered;
+}
+
+}  // namespace
+
+std::vector<std::string> fitPresetToLimits(QualityPreset* preset, const GpuLimits& limits) {
+  std::vector<std::string> warnings;
+  const std::string owner = "preset '" + preset->name + "'";
+  fitMapSize("light_map_size", owner, &preset->light_map_size, limits, &warnings);
+  fitMapSize("shadow_map_size", owner, &preset->shadow_map_size, limits, &warnings);
+  return warnings;
+}
+
+std::vector<std::string> fitBoardToLimits(BoardConfig* board, const GpuLimits& limits) {
+  std::vector<std::string> warnings;
+  const std::string owner = "board '" + board->name + "'";
+  if (board->light_map_format == LightMapFormatPreference::kRgba16f &&
+      !limits.float_render_targets) {
+    // Irradiance above 1 clips in RGBA8; the file asked for the float format explicitly.
+    warnings.push_back(owner +
+                       ": light_map_format lowered from rgba16f to rgba8: RGBA16F is not "
+                       "colour-renderable" +
+                       onRenderer(limits) +
+                       " (no EXT_color_buffer_half_float or EXT_color_buffer_float)");
+    board->light_map_format = LightMapFormatPreference::kRgba8;
+  }
+  fitMapSize("max_light_map_size", owner, &board->max_light_map_size, limits, &warnings);
+  for (QualityPreset& p : board->presets) {
+    for (std::string& w : fitPresetToLimits(&p, limits)) warnings.push_back(std::move(w));
+  }
+  return warnings;
+}
+
+}  // namespace skin

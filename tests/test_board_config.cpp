@@ -1,0 +1,455 @@
+// Board config files: every shipped file validates, each kind of bad input gets its one-line
+// message, presets map into RenderSettings and are lowered to what the live GPU allows.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "config/board_catalog.hpp"
+#include "config/board_config.hpp"
+
+namespace skin {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+// The embedded generic-mesa file as a JSON value a test can break in one place.
+Json genericMesa() {
+  for (const EmbeddedBoardConfig& b : embeddedBoardConfigs()) {
+    if (std::string(b.name) == "generic-mesa") return Json::parse(b.json);
+  }
+  ADD_FAILURE() << "generic-mesa is not embedded";
+  return Json::object();
+}
+
+Json withSwitch() {
+  Json j = genericMesa();
+  j["quality_switch"] = {{"chip", "gpiochip0"}, {"lines", {17, 27}},
+                         {"active_low", true},  {"bias", "pull-up"},
+                         {"debounce_ms", 25},   {"positions", {"low", "medium", "high", "high"}}};
+  return j;
+}
+
+std::string errorOf(const Json& j, const std::string& source = "board_configs/rpi4.json") {
+  try {
+    parseBoardConfig(j.dump(2), source);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+std::string errorOfText(const std::string& text) {
+  try {
+    parseBoardConfig(text, "bad.json");
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+std::string readFile(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(ShippedBoards, AllSixAreEmbeddedAndValidate) {
+  const std::vector<std::string> expected = {"generic-mesa", "imx8mp", "jetson-orin-nano",
+                                             "rk3588",       "rpi4",   "rpi5"};
+  EXPECT_EQ(shippedBoardNames(), expected);
+  const std::vector<BoardConfig> boards = shippedBoards();
+  ASSERT_EQ(boards.size(), expected.size());
+  for (const BoardConfig& b : boards) {
+    SCOPED_TRACE(b.source);
+    EXPECT_NO_THROW(b.preset("low"));
+    EXPECT_NO_THROW(b.preset("medium"));
+    EXPECT_NO_THROW(b.preset(b.default_preset));
+    EXPECT_FALSE(b.provenance.sources.empty()) << "every file says where its values came from";
+    for (const QualityPreset& p : b.presets) EXPECT_LE(p.light_map_size, b.max_light_map_size);
+  }
+}
+
+TEST(ShippedBoards, FilesOnDiskValidateAndMatchTheEmbeddedCopies) {
+  const std::vector<std::string> files = listBoardFiles(SKIN_SOURCE_DIR "/board_configs");
+  ASSERT_EQ(files.size(), embeddedBoardConfigs().size());
+  for (size_t i = 0; i < files.size(); ++i) {
+    SCOPED_TRACE(files[i]);
+    const BoardConfig b = loadBoardConfig(files[i]);
+    EXPECT_EQ(b.name, embeddedBoardConfigs()[i].name) << "the name matches the file name";
+    EXPECT_EQ(readFile(files[i]), embeddedBoardConfigs()[i].json);
+  }
+}
+
+TEST(ShippedBoards, OnlyGenericMesaClaimsHardwareVerifiedValues) {
+  for (const BoardConfig& b : shippedBoards()) {
+    if (b.name == "generic-mesa") {
+      EXPECT_FALSE(b.provenance.verified.empty());
+    } else {
+      EXPECT_TRUE(b.provenance.verified.empty()) << b.name;
+      EXPECT_FALSE(b.provenance.datasheet.empty()) << b.name;
+    }
+  }
+}
+
+TEST(ShippedBoards, PresetsKeepFileOrder) {
+  const BoardConfig b = resolveBoardConfig("rk3588");
+  EXPECT_EQ(b.presetNames(), (std::vector<std::string>{"low", "medium", "high", "ultra"}));
+  EXPECT_EQ(b.quality_switch.lines.size(), 2u);
+}
+
+TEST(ResolveBoard, ANameFindsTheEmbeddedCopyFromAnyFolder) {
+  const BoardConfig b = resolveBoardConfig("generic-mesa");
+  EXPECT_EQ(b.name, "generic-mesa");
+  EXPECT_EQ(b.source, "board_configs/generic-mesa.json (built in)");
+}
+
+TEST(ResolveBoard, APathReadsTheFile) {
+  const BoardConfig b = resolveBoardConfig(SKIN_SOURCE_DIR "/board_configs/rpi4.json");
+  EXPECT_EQ(b.name, "rpi4");
+  EXPECT_EQ(b.source, SKIN_SOURCE_DIR "/board_configs/rpi4.json");
+}
+
+TEST(ResolveBoard, UnknownNameListsTheShippedBoards) {
+  try {
+    resolveBoardConfig("rpi3");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_STREQ(e.what(),
+                 "--board rpi3: no shipped board of that name (shipped: generic-mesa, imx8mp, "
+                 "jetson-orin-nano, rk3588, rpi4, rpi5; or give a path to a .json file)");
+  }
+}
+
+TEST(ResolveBoard, MissingFileNamesIt) {
+  try {
+    resolveBoardConfig("no/such.json");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_STREQ(e.what(), "no/such.json: cannot open board config: No such file or directory");
+  }
+}
+
+TEST(ListBoardFiles, UnreadableFolderIsAConfigError) {
+  EXPECT_THROW(listBoardFiles("/no/such/folder"), ConfigError);
+}
+
+// --- One test per kind of bad input, each checking the whole one-line message. ---------------
+
+TEST(BadConfig, OutOfRange) {
+  Json j = genericMesa();
+  j["presets"]["high"]["blur_passes"] = 40;
+  EXPECT_EQ(errorOf(j),
+            "board_configs/rpi4.json: presets.high.blur_passes: 40 is out of range [0, 16]");
+}
+
+TEST(BadConfig, OutOfRangeFraction) {
+  Json j = genericMesa();
+  j["presets"]["low"]["lod"]["hysteresis"] = 0.9;
+  EXPECT_EQ(errorOf(j),
+            "board_configs/rpi4.json: presets.low.lod.hysteresis: 0.9 is out of range [0, 0.5]");
+}
+
+TEST(BadConfig, UnknownKey) {
+  Json j = genericMesa();
+  j["presets"]["high"]["blurpasses"] = 4;
+  EXPECT_EQ(errorOf(j),
+            "board_configs/rpi4.json: presets.high.blurpasses: unknown key (allowed here: "
+            "light_map_size, blur_passes, poisson_taps, shadow_map_size, hair_shadows, dilation, "
+            "lod)");
+}
+
+TEST(BadConfig, UnknownTopLevelKey) {
+  Json j = genericMesa();
+  j["gpu"] = "v3d";
+  EXPECT_EQ(errorOf(j).rfind("board_configs/rpi4.json: gpu: unknown key (allowed here: name, ", 0),
+            0u);
+}
+
+TEST(BadConfig, WrongType) {
+  Json j = genericMesa();
+  j["presets"]["high"]["blur_passes"] = "4";
+  EXPECT_EQ(errorOf(j),
+            "board_configs/rpi4.json: presets.high.blur_passes: expected an integer in [0, 16], "
+            "got a string \"4\"");
+}
+
+TEST(BadConfig, FractionWhereAnIntegerBelongs) {
+  Json j = genericMesa();
+  j["target_fps"] = 29.97;
+  EXPECT_EQ(errorOf(j),
+            "board_configs/rpi4.json: target_fps: expected an integer in [1, 240], got a "
+            "fractional number 29.97");
+}
+
+TEST(BadConfig, WrongTypeBoolean) {
+  Json j = genericMesa();
+  j["presets"]["low"]["dilation"] = 0;
+  EXPECT_EQ(errorOf(j),
+            "board_configs/rpi4.json: presets.low.dilation: expected true or false, got a "
+            "number 0");
+}
+
+TEST(BadConfig, MissingRequiredKey) {
+  Json j = genericMesa();
+  j["presets"]["high"].erase("shadow_map_size");
+  EXPECT_EQ(errorOf(j),
+            "board_configs/rpi4.json: presets.high.shadow_map_size: missing required key (a "
+            "power of two in [64, 8192])");
+}
+
+TEST(BadConfig, MissingProvenance) {
+  Json j = genericMesa();
+  j.erase("provenance");
+  EXPECT_EQ(errorOf(j),
+            "board_configs/rpi4.json: provenance: missing required key (an object: which values "
+            "were verified on hardware, which are from datasheets)");
+}
+
+TEST(BadConfig, MissingRequiredPreset) {
+  Json j = genericMesa();
+  j["presets"].erase("high");
+  EXPECT_EQ(errorOf(j),
+            "board_configs/rpi4.json: presets.high: missing required preset (every board has "
+            "low, medium and high)");
+}
+
+TEST(BadConfig, DefaultPresetNamesNoPreset) {
+  Json j = genericMesa();
+  j["default_preset"] = "ultra";
+  EXPECT_EQ(errorOf(j),
+            "board_configs/rpi4.json: default_preset: \"ultra\" names no preset (presets: low, "
+            "medium, high)");
+}
+
+TEST(BadConfig, SwitchPositionNamesNoPreset) {
+  Json j = withSwitch();
+  j["quality_switch"]["positions"][3] = "ultra";
+  EXPECT_EQ(errorOf(j),
+            "board_configs/rpi4.json: quality_switch.positions[3]: \"ultra\" names no preset "
+            "(presets: low, medium, high)");
+}
+
+TEST(BadConfig, SwitchNeedsOnePresetPerPosition) {
+  Json j = withSwitch();
+  j["quality_switch"]["positions"] = {"low", "high"};
+  EXPECT_EQ(errorOf(j),
+            "board_configs/rpi4.json: quality_switch.positions: 2 entries for 2 line(s); need "
+            "exactly 4, one preset per switch position");
+}
+
+TEST(BadConfig, SwitchHasAtMostTwoLines) {
+  Json j = withSwitch();
+  j["quality_switch"]["lines"] = {1, 2, 3};
+  EXPECT_EQ(errorOf(j),
+            "board_configs/rpi4.json: quality_switch.lines: expected an array of 1 or 2 line "
+            "offsets or names, got 3 entries");
+}
+
+TEST(BadConfig, SwitchLineByOffsetNeedsAChip) {
+  Json j = withSwitch();
+  j["quality_switch"].erase("chip");
+  EXPECT_EQ(errorOf(j),
+            "board_configs/rpi4.json: quality_switch.chip: missing required key (a chip name, "
+            "path or label: line 17 is given by offset)");
+}
+
+TEST(BadConfig, SwitchLineOfWrongType) {
+  Json j = withSwitch();
+  j["quality_switch"]["lines"][1] = true;
+  EXPECT_EQ(errorOf(j),
+            "board_configs/rpi4.json: quality_switch.lines[1]: expected a line offset (integer "
+            "in [0, 65535]) or a line name (string), got a boolean true");
+}
+
+TEST(BadConfig, SwitchBiasNotInTheList) {
+  Json j = withSwitch();
+  j["quality_switch"]["bias"] = "pullup";
+  EXPECT_EQ(errorOf(j),
+            "board_configs/rpi4.json: quality_switch.bias: \"pullup\" is not one of as-is, "
+            "disabled, pull-up, pull-down");
+}
+
+TEST(BadConfig, EnumValueNotInTheList) {
+  Json j = genericMesa();
+  j["egl_platform"] = "wayland";
+  EXPECT_EQ(errorOf(j),
+            "board_configs/rpi4.json: egl_platform: \"wayland\" is not one of auto, egl, osmesa");
+}
+
+TEST(BadConfig, MapSizeNotAPowerOfTwo) {
+  Json j = genericMesa();
+  j["presets"]["medium"]["light_map_size"] = 1000;
+  EXPECT_EQ(errorOf(j),
+            "board_configs/rpi4.json: presets.medium.light_map_size: 1000 is not a power of two "
+            "in [64, 8192]");
+}
+
+TEST(BadConfig, LightMapLargerThanTheBoardAllows) {
+  Json j = genericMesa();
+  j["max_light_map_size"] = 512;
+  EXPECT_EQ(errorOf(j),
+            "board_configs/rpi4.json: presets.high.light_map_size: 1024 exceeds "
+            "max_light_map_size 512");
+}
+
+TEST(BadConfig, FarLodCloserThanMediumLod) {
+  Json j = genericMesa();
+  j["presets"]["high"]["lod"]["far_distance_m"] = 1.0;
+  EXPECT_EQ(errorOf(j),
+            "board_configs/rpi4.json: presets.high.lod.far_distance_m: 1.0 is out of range [2, "
+            "1000]");
+}
+
+TEST(BadConfig, CheaperLodLevelMustBeCheaper) {
+  Json j = genericMesa();
+  j["presets"]["high"]["lod"]["medium_blur_passes"] = 5;
+  EXPECT_EQ(errorOf(j),
+            "board_configs/rpi4.json: presets.high.lod.medium_blur_passes: 5 is out of range [0, "
+            "4]");
+}
+
+TEST(BadConfig, ProvenanceNamesNoKey) {
+  Json j = genericMesa();
+  j["provenance"]["datasheet"] = {"presets.*.blur_pases"};
+  EXPECT_EQ(errorOf(j),
+            "board_configs/rpi4.json: provenance.datasheet[0]: \"presets.*.blur_pases\" names no "
+            "key in this file");
+}
+
+TEST(BadConfig, DuplicateKey) {
+  EXPECT_EQ(errorOfText(R"({"name": "a", "output": {"width": 8, "width": 9}})"),
+            "bad.json: output.width: key appears twice in one object");
+}
+
+TEST(BadConfig, InvalidJsonNamesLineAndColumn) {
+  EXPECT_EQ(errorOfText("{\n  \"name\": \"a\",\n}"),
+            "bad.json: invalid JSON: parse error at line 3, column 1: syntax error while parsing "
+            "object key - unexpected '}'; expected string literal");
+}
+
+TEST(BadConfig, TopLevelMustBeAnObject) {
+  EXPECT_EQ(errorOfText("[1, 2]"), "bad.json: expected an object, got an array");
+}
+
+TEST(BadConfig, BadBoardName) {
+  Json j = genericMesa();
+  j["name"] = "Generic Mesa";
+  EXPECT_EQ(errorOf(j),
+            "board_configs/rpi4.json: name: \"Generic Mesa\" is not a board name (lower-case "
+            "letters, digits, - _)");
+}
+
+TEST(BadConfig, MessagesAreOneLine) {
+  Json j = genericMesa();
+  j["presets"]["high"]["blurpasses"] = 4;
+  EXPECT_EQ(errorOf(j).find('\n'), std::string::npos);
+}
+
+// --- Switch wiring as parsed. -----------------------------------------------------------------
+
+TEST(SwitchWiring, DefaultsAndLineNames) {
+  Json j = genericMesa();
+  j["quality_switch"] = {{"lines", {"QUALITY_SW"}}, {"positions", {"medium", "low"}}};
+  const BoardConfig b = parseBoardConfig(j.dump(), "t.json");
+  EXPECT_TRUE(b.quality_switch.enabled);
+  EXPECT_TRUE(b.quality_switch.chip.empty());
+  ASSERT_EQ(b.quality_switch.lines.size(), 1u);
+  EXPECT_TRUE(b.quality_switch.lines[0].by_name);
+  EXPECT_EQ(b.quality_switch.lines[0].name, "QUALITY_SW");
+  EXPECT_FALSE(b.quality_switch.active_low);
+  EXPECT_EQ(b.quality_switch.bias, GpioBias::kAsIs);
+  EXPECT_EQ(b.quality_switch.debounce_ms, 20);
+}
+
+TEST(SwitchWiring, GenericMesaShipsWithTheSwitchDisabled) {
+  EXPECT_FALSE(resolveBoardConfig("generic-mesa").quality_switch.enabled);
+}
+
+// --- Presets into RenderSettings. ------------------------------------------------------------
+
+TEST(ApplyPreset, EveryPresetValueReachesRenderSettings) {
+  const BoardConfig b = resolveBoardConfig("rpi4");
+  const QualityPreset& p = b.preset("low");
+  RenderSettings s;
+  applyBoard(b, &s);
+  applyPreset(p, &s);
+  EXPECT_EQ(s.width, 800);
+  EXPECT_EQ(s.height, 480);
+  EXPECT_EQ(s.light_map_format, LightMapFormatPreference::kAuto);
+  EXPECT_EQ(s.light_map_size, 256);
+  EXPECT_EQ(s.blur_passes, 1);
+  EXPECT_EQ(s.poisson_taps, 8);
+  EXPECT_EQ(s.shadow_map_size, 512);
+  EXPECT_FALSE(s.hair_shadows);
+  EXPECT_FALSE(s.dilation);
+  EXPECT_FLOAT_EQ(s.lod_medium_distance_m, 1.2f);
+  EXPECT_FLOAT_EQ(s.lod_far_distance_m, 3.0f);
+  EXPECT_EQ(s.lod_medium_blur_passes, 0);
+  EXPECT_FLOAT_EQ(s.lod_hysteresis, 0.1f);
+}
+
+// --- Lowering to the live GPU. ---------------------------------------------------------------
+
+TEST(FitToLimits, PresetThatFitsIsUnchanged) {
+  QualityPreset p = resolveBoardConfig("generic-mesa").preset("high");
+  const QualityPreset before = p;
+  EXPECT_TRUE(fitPresetToLimits(&p, {16384, true, "llvmpipe"}).empty());
+  EXPECT_EQ(p.light_map_size, before.light_map_size);
+  EXPECT_EQ(p.shadow_map_size, before.shadow_map_size);
+}
+
+TEST(FitToLimits, MapsLargerThanMaxTextureSizeAreLoweredWithOneLineEach) {
+  QualityPreset p = resolveBoardConfig("jetson-orin-nano").preset("ultra");
+  const std::vector<std::string> w = fitPresetToLimits(&p, {4096, true, "V3D 4.2"});
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_EQ(w[0],
+            "preset 'ultra': light_map_size lowered from 8192 to 4096: GL_MAX_TEXTURE_SIZE is "
+            "4096 on \"V3D 4.2\"");
+  EXPECT_EQ(p.light_map_size, 4096);
+  EXPECT_EQ(p.shadow_map_size, 4096);
+}
+
+TEST(FitToLimits, NonPowerOfTwoLimitRoundsDown) {
+  QualityPreset p = resolveBoardConfig("generic-mesa").preset("high");
+  const std::vector<std::string> w = fitPresetToLimits(&p, {1500, true, ""});
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_EQ(p.light_map_size, 1024);
+  EXPECT_EQ(p.shadow_map_size, 1024);
+  EXPECT_EQ(w[0],
+            "preset 'high': shadow_map_size lowered from 2048 to 1024: GL_MAX_TEXTURE_SIZE is "
+            "1500");
+}
+
+TEST(FitToLimits, Rgba16fWithoutFloatTargetsFallsToRgba8) {
+  BoardConfig b = resolveBoardConfig("rk3588");
+  const std::vector<std::string> w = fitBoardToLimits(&b, {16384, false, "Mali-G610"});
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_EQ(w[0],
+            "board 'rk3588': light_map_format lowered from rgba16f to rgba8: RGBA16F is not "
+            "colour-renderable on \"Mali-G610\" (no EXT_color_buffer_half_float or "
+            "EXT_color_buffer_float)");
+  EXPECT_EQ(b.light_map_format, LightMapFormatPreference::kRgba8);
+}
+
+TEST(FitToLimits, AutoFormatIsTheRenderersChoiceNotAWarning) {
+  BoardConfig b = resolveBoardConfig("generic-mesa");
+  EXPECT_TRUE(fitBoardToLimits(&b, {16384, false, "llvmpipe"}).empty());
+}
+
+TEST(FitToLimits, BoardFitLowersEveryPreset) {
+  BoardConfig b = resolveBoardConfig("jetson-orin-nano");
+  const std::vector<std::string> w = fitBoardToLimits(&b, {2048, true, "x"});
+  for (const QualityPreset& p : b.presets) {
+    EXPECT_LE(p.light_map_size, 2048) << p.name;
+    EXPECT_LE(p.shadow_map_size, 2048) << p.name;
+  }
+  EXPECT_EQ(b.max_light_map_size, 2048);
+  EXPECT_EQ(w.size(), 1u + 4u);  // max_light_map_size, then high's and ultra's two maps each
+}
+
+}  // namespace
+}  // namespace skin
