@@ -1,0 +1,28 @@
+// The line source of a build without libgpiod: the switch reports why and the board's default
+// preset stays.
+#include "quality_switch.hpp"
+
+namespace skin {
+
+namespace {
+
+class NoGpiodLineSource : public GpioLineSource {
+ public:
+  bool open(const QualitySwitchWiring&, std::string* error) override {
+    *error =
+        "skinrender was built without libgpiod (libgpiod-dev 1.x not found at configure "
+        "time)";
+    return false;
+  }
+  bool readLevels(unsigned*, std::string* error) override { return open({}, error); }
+  bool readEvents(std::vector<EdgeEvent>*, std::string* error) override { return open({}, error); }
+  std::vector<std::string> describeLines() const override { return {}; }
+};
+
+}  // namespace
+
+std::unique_ptr<GpioLineSource> makeSystemLineSource() {
+  return std::make_unique<NoGpiodLineSource>();
+}
+
+}  // namespace skin

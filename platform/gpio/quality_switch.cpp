@@ -1,0 +1,175 @@
+#include "quality_switch.hpp"
+
+#include <cerrno>
+#include <ctime>
+#include <sstream>
+
+namespace skin {
+
+namespace {
+
+int64_t clockNs(clockid_t clock) {
+  timespec ts{};
+  clock_gettime(clock, &ts);
+  return int64_t{ts.tv_sec} * 1000000000 + ts.tv_nsec;
+}
+
+std::string wiringSummary(const QualitySwitchWiring& w) {
+  std::ostringstream out;
+  out << "chip " << (w.chip.empty() ? "(found by line name)" : "'" + w.chip + "'") << ", line"
+      << (w.lines.size() > 1 ? "s " : " ");
+  for (size_t i = 0; i < w.lines.size(); ++i) {
+    out << (i ? " + " : "") << w.lines[i].describe() << " (bit " << i << ")";
+  }
+  out << ", " << (w.active_low ? "active-low" : "active-high") << ", bias " << gpioBiasName(w.bias)
+      << ", debounce " << w.debounce_ms << " ms";
+  return out.str();
+}
+
+std::string bits(unsigned levels, size_t n) {
+  std::string s;
+  for (size_t i = n; i-- > 0;) s += (levels >> i) & 1u ? '1' : '0';
+  return s;
+}
+
+}  // namespace
+
+int64_t monotonicNowNs() {
+  return clockNs(CLOCK_MONOTONIC);
+}
+int64_t realtimeNowNs() {
+  return clockNs(CLOCK_REALTIME);
+}
+
+const char* errnoName(int err) {
+  switch (err) {
+    case 0:
+      return "no error";
+    case EPERM:
+      return "EPERM";
+    case ENOENT:
+      return "ENOENT";
+    case EIO:
+      return "EIO";
+    case ENXIO:
+      return "ENXIO";
+    case EBADF:
+      return "EBADF";
+    case EAGAIN:
+      return "EAGAIN";
+    case ENOMEM:
+      return "ENOMEM";
+    case EACCES:
+      return "EACCES";
+    case EBUSY:
+      return "EBUSY";
+    case ENODEV:
+      return "ENODEV";
+    case ENOTDIR:
+      return "ENOTDIR";
+    case EINVAL:
+      return "EINVAL";
+    case EMFILE:
+      return "EMFILE";
+    case ENOTTY:
+      return "ENOTTY";
+    case ENOSYS:
+      return "ENOSYS";
+    case EOPNOTSUPP:
+      return "EOPNOTSUPP";
+    default:
+      return "errno";
+  }
+}
+
+QualitySwitch::QualitySwitch(const BoardConfig& board, std::unique_ptr<GpioLineSource> source,
+                             int64_t now_ns)
+    : wiring_(board.quality_switch),
+      default_preset_(board.default_preset),
+      source_(std::move(source)),
+      debouncer_(static_cast<unsigned>(board.quality_switch.lines.size()),
+                 int64_t{board.quality_switch.debounce_ms} * 1000000),
+      current_preset_(board.default_preset) {
+  if (!wiring_.enabled || !source_) return;
+  std::string error;
+  if (!source_->open(wiring_, &error)) {
+    fault(error, "staying on the board's default preset");
+    return;
+  }
+  unsigned levels = 0;
+  if (!source_->readLevels(&levels, &error)) {
+    fault(error, "staying on the board's default preset");
+    return;
+  }
+  debouncer_.reset(levels, now_ns);
+  current_preset_ = wiring_.positions.at(debouncer_.levels());
+  active_ = true;
+}
+
+void QualitySwitch::fault(const std::string& what, const char* consequence) {
+  active_ = false;
+  warnings_.push_back("quality switch: " + what + "; " + consequence + " '" + current_preset_ +
+                      "'");
+  source_.reset();  // releases the lines and the chip now, not at exit
+}
+
+std::optional<std::string> QualitySwitch::pollPresetChange(int64_t now_ns) {
+  if (!active_) return std::nullopt;
+  scratch_.clear();
+  std::string error;
+  if (!source_->readEvents(&scratch_, &error)) {
+    fault(error, "switch ignored from now on, keeping preset");
+    return std::nullopt;
+  }
+  for (const EdgeEvent& e : scratch_) debouncer_.onEdge(e);
+  const std::optional<unsigned> position = debouncer_.settledPosition(now_ns);
+  if (!position || *position >= wiring_.positions.size()) return std::nullopt;
+  const std::string& selected = wiring_.positions[*position];
+  if (selected == current_preset_) return std::nullopt;
+  current_preset_ = selected;
+  return current_preset_;
+}
+
+std::vector<std::string> QualitySwitch::takeWarnings() {
+  std::vector<std::string> out;
+  out.swap(warnings_);
+  return out;
+}
+
+std::string QualitySwitch::describe() const {
+  if (!wiring_.enabled) return "no quality switch; preset '" + current_preset_ + "'";
+  std::string line = "quality switch: " + wiringSummary(wiring_);
+  if (!active_) return line + ": not in use; preset '" + current_preset_ + "'";
+  return line + ": reads " + bits(debouncer_.levels(), wiring_.lines.size()) + ", preset '" +
+         current_preset_ + "'";
+}
+
+std::string describeSwitchNow(const BoardConfig& board, std::unique_ptr<GpioLineSource> source) {
+  std::ostringstream out;
+  const QualitySwitchWiring& w = board.quality_switch;
+  out << "board '" << board.name << "' (" << board.source << ")\n";
+  if (!w.enabled) {
+    out << "no quality switch (quality_switch is absent or has \"enabled\": false); preset is the "
+           "default '"
+        << board.default_preset << "'\n";
+    return out.str();
+  }
+  out << "wiring: " << wiringSummary(w) << "\n";
+  std::string error;
+  unsigned levels = 0;
+  if (!source->open(w, &error) || !source->readLevels(&levels, &error)) {
+    out << "cannot read the switch: " << error << "\n"
+        << "skinrender would stay on the default preset '" << board.default_preset << "'\n";
+    return out.str();
+  }
+  const std::vector<std::string> lines = source->describeLines();
+  for (size_t i = 0; i < lines.size(); ++i) {
+    out << "bit " << i << ": " << lines[i] << " reads " << ((levels >> i) & 1u)
+        << (w.active_low ? " (logical: the physical level is inverted, active-low)" : "") << "\n";
+  }
+  out << "position " << levels << " (" << bits(levels, w.lines.size()) << ") selects preset '"
+      << w.positions.at(levels) << "'\n";
+  return out.str();
+}
+
+}  // namespace skin

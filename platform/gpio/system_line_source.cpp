@@ -1,0 +1,10 @@
+// The line source skinrender uses when libgpiod 1.x was found.
+#include "gpiod_v1_backend.hpp"
+
+namespace skin {
+
+std::unique_ptr<GpioLineSource> makeSystemLineSource() {
+  return makeGpiodV1LineSource();
+}
+
+}  // namespace skin
