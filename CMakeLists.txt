@@ -70,7 +70,7 @@ add_custom_command(
 file(GLOB SKIN_SCENE_SRC CONFIGURE_DEPENDS src/scene/*.cpp)
 add_library(skin_scene STATIC ${SKIN_SCENE_SRC})
 target_include_directories(skin_scene PUBLIC src)
-target_link_libraries(skin_scene PUBLIC glm::glm TinyGLTF PkgConfig::STB nlohmann_json::nlohmann_json)
+target_link_libraries(skin_scene PUBLIC glm::glm TinyGLTF::TinyGLTF PkgConfig::STB nlohmann_json::nlohmann_json)
 target_compile_options(skin_scene PRIVATE ${SKIN_WARNINGS})
 
 # Board configs and quality presets (JSON, nlohmann-json); no GL.

@@ -21,10 +21,10 @@ struct RenderSettings {
   int light_map_size = 1024;  // texels per side, square
   LightMapFormatPreference light_map_format = LightMapFormatPreference::kAuto;
   int blur_passes = 4;
-  int poisson_taps = 12;      // taps on the disc, the centre tap not counted
+  int poisson_taps = 12;  // taps on the disc, the centre tap not counted
   int shadow_map_size = 1024;
-  bool dilation = true;       // first blur pass dilates across chart borders
-  int dilation_texels = 4;    // how far outside a chart the dilation reaches
+  bool dilation = true;     // first blur pass dilates across chart borders
+  int dilation_texels = 4;  // how far outside a chart the dilation reaches
   // Scale on the blur radii fitted to the skin profile (1 = physically fitted).
   float blur_radius_scale = 1.0f;
   // Translucent hair shadows (issue: hair) and culling/LOD (issue: early-z) are added here as

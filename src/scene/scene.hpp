@@ -55,8 +55,8 @@ struct Material {
   std::optional<Image> normal_map;  // tangent space, linear
   float normal_scale = 1.0f;
   float roughness = 0.45f;
-  float specular_intensity = 0.35f;  // F0-like scale of the specular lobe (skin is ~0.028)
-  std::optional<Image> specular_map;   // optional: red channel scales the specular intensity
+  float specular_intensity = 0.35f;      // F0-like scale of the specular lobe (skin is ~0.028)
+  std::optional<Image> specular_map;     // optional: red channel scales the specular intensity
   std::optional<Image> kernel_size_map;  // 8-bit, red channel; see KernelSizeMap
   std::optional<Image> occlusion_map;    // linear, red channel (glTF occlusionTexture)
   float occlusion_strength = 1.0f;
@@ -73,8 +73,8 @@ struct SceneObject {
 // Directional light: `direction` points from the surface towards the light (unit length).
 struct DirectionalLight {
   glm::vec3 direction{0.0f, 0.0f, 1.0f};
-  glm::vec3 color{1.0f};  // linear RGB
-  float intensity = 1.0f; // irradiance at normal incidence, in the renderer's linear units
+  glm::vec3 color{1.0f};   // linear RGB
+  float intensity = 1.0f;  // irradiance at normal incidence, in the renderer's linear units
   bool casts_shadow = false;
 };
 

@@ -1,0 +1,76 @@
+#version 300 es
+// Paper step 3: one Poisson-disc blur pass over the light map. The disc radius is the pass's
+// radius in millimetres times the kernel-size map's multiplier, turned into texels by the
+// stretch map. Taps are normalised by the coverage they land on (the light map is stored
+// premultiplied by coverage), so gutters never pull black into a chart. The first pass also
+// dilates: texels just outside a chart copy their nearest covered neighbours, so bilinear
+// lookups at seams in the final pass see skin, not black.
+precision highp float;
+
+const int kMaxTaps = 33;
+
+uniform highp sampler2D u_source;
+uniform mediump sampler2D u_stretch;  // r, g: encoded mm per texel along u, v; a: chart coverage
+uniform bool u_use_kernel_map;
+uniform mediump sampler2D u_kernel_size;  // r: 8-bit multiplier, 128 = 1x
+uniform float u_constant_multiplier;
+
+uniform int u_tap_count;
+uniform vec2 u_taps[kMaxTaps];          // unit-disc offsets, tap 0 is the centre
+uniform vec3 u_tap_weights[kMaxTaps];   // per-channel weights (RGB scatter differently)
+uniform float u_radius_mm;
+uniform vec2 u_texel_size;              // 1 / light-map size
+
+uniform bool u_dilate;
+uniform int u_dilate_texels;
+
+out vec4 o_light;
+
+vec4 dilated(ivec2 texel) {
+  ivec2 size = textureSize(u_source, 0);
+  for (int r = 1; r <= 16; ++r) {
+    if (r > u_dilate_texels) break;
+    vec4 sum = vec4(0.0);
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        if (dx == 0 && dy == 0) continue;
+        ivec2 p = clamp(texel + ivec2(dx, dy) * r, ivec2(0), size - 1);
+        vec4 s = texelFetch(u_source, p, 0);
+        if (s.a > 0.5) sum += vec4(s.rgb, 1.0);
+      }
+    }
+    if (sum.a > 0.0) return vec4(sum.rgb / sum.a, 1.0);
+  }
+  return vec4(0.0);
+}
+
+void main() {
+  ivec2 texel = ivec2(gl_FragCoord.xy);
+  vec4 centre = texelFetch(u_source, texel, 0);
+  if (centre.a < 0.5) {
+    o_light = u_dilate ? dilated(texel) : centre;
+    return;
+  }
+  vec4 stretch = texelFetch(u_stretch, texel, 0);
+  if (stretch.a < 0.5) {
+    // A texel dilated by an earlier pass: outside every chart, it has no skin scale. It only
+    // serves bilinear lookups at seams, so it keeps its value.
+    o_light = centre;
+    return;
+  }
+  vec2 uv = gl_FragCoord.xy * u_texel_size;
+  float multiplier = u_use_kernel_map ? texture(u_kernel_size, uv).r * (255.0 / 128.0)
+                                      : u_constant_multiplier;
+  vec2 mm_per_texel = exp2(stretch.rg * 20.0 - 10.0);
+  vec2 uv_per_unit = (u_radius_mm * multiplier / mm_per_texel) * u_texel_size;
+
+  vec3 sum = vec3(0.0);
+  vec3 weight = vec3(0.0);
+  for (int i = 0; i < kMaxTaps; ++i) {
+    if (i >= u_tap_count) break;
+    vec4 s = texture(u_source, uv + u_taps[i] * uv_per_unit);
+    sum += u_tap_weights[i] * s.rgb;
+    weight += u_tap_weights[i] * s.a;
+  }
+  o_light = vec4(sum / max(weight, vec3(1e-6)), 1.0);
+}

@@ -1,0 +1,264 @@
+#include "render_command.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <sys/stat.h>
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <iostream>
+
+#include "gl/capabilities.hpp"
+#include "gl/gl.hpp"
+#include "gl/objects.hpp"
+#include "render/image_io.hpp"
+#include "render/renderer.hpp"
+#include "scene/default_head.hpp"
+#include "scene/gltf_loader.hpp"
+#include "scene/input_error.hpp"
+
+namespace skin {
+namespace {
+
+// Bad option values found after parsing (they depend on the live context).
+class OptionError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+std::string sizeValidator(std::string& text) {
+  int w = 0, h = 0;
+  char x = 0;
+  char extra = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X') ||
+      w < 1 || h < 1 || w > 16384 || h > 16384) {
+    return "'" + text + "' is not WIDTHxHEIGHT with each side in 1..16384 (e.g. 800x480)";
+  }
+  return "";
+}
+
+double median(std::vector<double> values) {
+  if (values.empty()) return 0.0;
+  std::sort(values.begin(), values.end());
+  const std::size_t n = values.size();
+  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+void ensureDirectory(const std::string& dir) {
+  struct stat info {};
+  if (stat(dir.c_str(), &info) == 0) {
+    if (!S_ISDIR(info.st_mode))
+      throw OptionError("--dump-dir " + dir + ": exists and is not a directory");
+    return;
+  }
+  if (mkdir(dir.c_str(), 0755) != 0) {
+    throw OptionError("--dump-dir " + dir + ": cannot create (" + std::strerror(errno) + ")");
+  }
+}
+
+}  // namespace
+
+void addRenderOptions(CLI::App& command, RenderOptions* o) {
+  static const std::map<std::string, PlatformChoice> kPlatforms = {
+      {"auto", PlatformChoice::kAuto},
+      {"egl", PlatformChoice::kEgl},
+      {"osmesa", PlatformChoice::kOsMesa}};
+  static const std::map<std::string, Technique> kTechniques = {
+      {"texture-space", Technique::kTextureSpace}, {"plain", Technique::kPlain}};
+  static const std::map<std::string, LightMapFormatPreference> kFormats = {
+      {"auto", LightMapFormatPreference::kAuto},
+      {"rgba16f", LightMapFormatPreference::kRgba16f},
+      {"rgba8", LightMapFormatPreference::kRgba8}};
+  command
+      .add_option("--platform", o->platform,
+                  "Headless platform: auto (EGL, then OSMesa), egl, osmesa")
+      ->transform(CLI::CheckedTransformer(kPlatforms, CLI::ignore_case))
+      ->default_str("auto");
+  command
+      .add_option("--technique", o->settings.technique,
+                  "texture-space (light map + Poisson blur) or plain (direct Lambert, the "
+                  "baseline without subsurface scattering)")
+      ->transform(CLI::CheckedTransformer(kTechniques, CLI::ignore_case))
+      ->default_str("texture-space");
+  command.add_option("--scene", o->scene_path,
+                     "glTF 2.0 file (.gltf/.glb) to render instead of the built-in head");
+  command
+      .add_option_function<std::string>(
+          "--size",
+          [o](const std::string& text) {
+            std::sscanf(text.c_str(), "%dx%d", &o->settings.width, &o->settings.height);
+            if (text.find('X') != std::string::npos) {
+              std::sscanf(text.c_str(), "%dX%d", &o->settings.width, &o->settings.height);
+            }
+          },
+          "Output size WIDTHxHEIGHT")
+      ->check(CLI::Validator(sizeValidator, "WxH"))
+      ->default_str("800x480");
+  command
+      .add_option("--lightmap", o->settings.light_map_size,
+                  "Light-map size in texels per side (up to GL_MAX_TEXTURE_SIZE)")
+      ->check(CLI::Range(1, 16384))
+      ->default_str("1024");
+  command
+      .add_option("--lightmap-format", o->settings.light_map_format,
+                  "Light-map format: auto (RGBA16F where renderable, else RGBA8), rgba16f, rgba8")
+      ->transform(CLI::CheckedTransformer(kFormats, CLI::ignore_case))
+      ->default_str("auto");
+  command.add_option("--blur-passes", o->settings.blur_passes, "Poisson-disc blur passes (0..64)")
+      ->check(CLI::Range(0, 64))
+      ->default_str("4");
+  command
+      .add_option("--taps", o->settings.poisson_taps,
+                  "Poisson-disc taps per blur pass, the centre not counted (1..32)")
+      ->check(CLI::Range(1, 32))
+      ->default_str("12");
+  command
+      .add_option("--shadow-map", o->settings.shadow_map_size,
+                  "Shadow-map size in texels (16..8192)")
+      ->check(CLI::Range(16, 8192))
+      ->default_str("1024");
+  command.add_flag("--no-dilation{false}", o->settings.dilation,
+                   "Do not dilate charts in the first blur pass (shows seams)");
+  command
+      .add_option("--blur-scale", o->settings.blur_radius_scale,
+                  "Scale on the blur radii fitted to the skin profile (1 = physical)")
+      ->check(CLI::Range(0.0f, 100.0f))
+      ->default_str("1");
+  command.add_option("--frames", o->frames, "Frames to render (timings report the median)")
+      ->check(CLI::Range(1, 1000000))
+      ->default_str("1");
+  command.add_option("--out", o->out, "Output PNG")->default_str("skinrender.png");
+  command.add_option("--dump-dir", o->dump_dir,
+                     "Write every stage of the last frame as PNG here: shadow map, light map "
+                     "before blur and after each blur pass, stretch map, final image");
+  command.add_option("--stats-json", o->stats_json,
+                     "Write platform, GL_RENDERER, light-map format and per-frame pass timings");
+  command.add_flag("-v,--verbose", o->verbose, "Say every platform fallback step tried");
+}
+
+int runRender(const RenderOptions& options) {
+  try {
+    std::vector<std::string> attempts;
+    std::unique_ptr<GlContext> context;
+    try {
+      context = createHeadlessContext(options.platform, &attempts);
+    } catch (const PlatformError& e) {
+      for (const auto& line : attempts) std::cerr << "skinrender: tried " << line << "\n";
+      std::cerr << "skinrender: " << e.what() << "\n";
+      return 1;
+    }
+    if (options.verbose) {
+      for (const auto& line : attempts) std::cerr << "skinrender: tried " << line << "\n";
+    }
+    const GlCapabilities caps = detectCapabilities(*context);
+    std::cerr << "skinrender: platform " << context->platformName() << " (" << context->detail()
+              << "), GL_RENDERER " << caps.renderer << ", " << caps.version << "\n";
+
+    RenderSettings settings = options.settings;
+    if (settings.light_map_size > caps.max_texture_size) {
+      throw OptionError("--lightmap " + std::to_string(settings.light_map_size) +
+                        ": larger than this context's GL_MAX_TEXTURE_SIZE " +
+                        std::to_string(caps.max_texture_size));
+    }
+    if (settings.shadow_map_size > caps.max_texture_size) {
+      throw OptionError("--shadow-map " + std::to_string(settings.shadow_map_size) +
+                        ": larger than GL_MAX_TEXTURE_SIZE " +
+                        std::to_string(caps.max_texture_size));
+    }
+    if (settings.width > caps.max_renderbuffer_size ||
+        settings.height > caps.max_renderbuffer_size) {
+      throw OptionError(
+          "--size " + std::to_string(settings.width) + "x" + std::to_string(settings.height) +
+          ": larger than GL_MAX_RENDERBUFFER_SIZE " + std::to_string(caps.max_renderbuffer_size));
+    }
+    if (!options.dump_dir.empty()) ensureDirectory(options.dump_dir);
+
+    Scene scene;
+    if (options.scene_path.empty()) {
+      scene = makeDefaultHeadScene();
+    } else {
+      LoadResult loaded = loadGltfScene(options.scene_path);
+      for (const auto& w : loaded.warnings) std::cerr << "skinrender: warning: " << w << "\n";
+      scene = std::move(loaded.scene);
+    }
+
+    Renderer renderer(caps, scene, settings);
+    for (const auto& w : renderer.warnings()) std::cerr << "skinrender: warning: " << w << "\n";
+    std::cerr << "skinrender: light map " << renderer.lightMapFormat().name << ", plan "
+              << renderer.plan().describe() << "\n";
+
+    nlohmann::json frames = nlohmann::json::array();
+    std::vector<double> frame_ms;
+    std::map<std::string, std::vector<double>> pass_ms;
+    for (int f = 0; f < options.frames; ++f) {
+      const bool last = f + 1 == options.frames;
+      const FrameStats stats = renderer.renderFrame(last ? options.dump_dir : "");
+      nlohmann::json passes = nlohmann::json::array();
+      std::map<std::string, int> seen;
+      for (const PassTiming& p : stats.passes) {
+        passes.push_back({{"name", p.pass}, {"ms", p.ms}});
+        const int k = seen[p.pass]++;
+        pass_ms[p.pass + (p.pass == "blur" ? "#" + std::to_string(k) : "")].push_back(p.ms);
+      }
+      frames.push_back({{"frame", stats.frame},
+                        {"passes", passes},
+                        {"gpu_ms", stats.gpu_ms},
+                        {"cpu_ms", stats.cpu_ms}});
+      // The first frame includes shader compilation and first-use costs (as kmscube/glmark2
+      // do, it is left out of the medians when there are more frames).
+      if (f > 0 || options.frames == 1) frame_ms.push_back(stats.gpu_ms);
+    }
+    const std::vector<std::uint8_t> image = renderer.finalImageRgba8();
+    writePng(options.out, settings.width, settings.height, 4, image);
+
+    nlohmann::json summary_passes = nlohmann::json::object();
+    for (auto& [name, values] : pass_ms) {
+      if (values.size() > 1) values.erase(values.begin());
+      summary_passes[name] = median(values);
+    }
+    std::cerr << "skinrender: wrote " << options.out << " (" << settings.width << "x"
+              << settings.height << "), median frame " << median(frame_ms) << " ms ("
+              << renderer.timingMethod() << ")\n";
+    if (!options.stats_json.empty()) {
+      nlohmann::json report = {
+          {"platform", context->platformName()},
+          {"platform_detail", context->detail()},
+          {"gl_renderer", caps.renderer},
+          {"gl_version", caps.version},
+          {"light_map_format",
+           renderer.plan().light_map_size ? renderer.lightMapFormat().name : "none"},
+          {"timing_method", renderer.timingMethod()},
+          {"technique", techniqueName(settings.technique)},
+          {"size", {settings.width, settings.height}},
+          {"light_map_size", renderer.plan().light_map_size},
+          {"blur_passes", renderer.plan().count(PassKind::kBlur)},
+          {"poisson_taps", settings.poisson_taps},
+          {"plan", renderer.plan().describe()},
+          {"render_target_bytes", renderer.renderTargetBytes()},
+          {"live_gl_objects", liveGlObjects()},
+          {"frames", frames},
+          {"median_frame_ms", median(frame_ms)},
+          {"median_pass_ms", summary_passes},
+      };
+      std::ofstream out(options.stats_json);
+      out << report.dump(2) << "\n";
+      if (!out) throw OptionError("--stats-json " + options.stats_json + ": cannot write");
+    }
+    return 0;
+  } catch (const OptionError& e) {
+    std::cerr << "skinrender: " << e.what() << "\n";
+    return 2;
+  } catch (const InputError& e) {
+    std::cerr << "skinrender: " << e.what() << "\n";
+    return 2;
+  } catch (const GlError& e) {
+    std::cerr << "skinrender: GL error: " << e.what() << "\n";
+    return 1;
+  } catch (const std::runtime_error& e) {
+    std::cerr << "skinrender: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+}  // namespace skin

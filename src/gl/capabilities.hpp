@@ -1,0 +1,32 @@
+// What the live context can do, read once after it is made current.
+#pragma once
+
+#include <string>
+
+namespace skin {
+
+class GlContext;
+
+struct GlCapabilities {
+  bool is_gles = true;  // false on OSMesa's desktop core profile
+  int major = 0;
+  int minor = 0;
+  std::string version;
+  std::string renderer;
+  std::string vendor;
+  std::string shading_language;
+  int max_texture_size = 0;
+  int max_renderbuffer_size = 0;
+  // Float colour attachments: EXT_color_buffer_half_float / EXT_color_buffer_float on GLES,
+  // core on desktop GL.
+  bool half_float_render_targets = false;
+  // GPU timer queries: EXT_disjoint_timer_query on GLES, core (ARB_timer_query) on GL >= 3.3.
+  bool timer_query = false;
+  bool timer_query_disjoint = false;  // GL_GPU_DISJOINT_EXT must be checked
+};
+
+// Reads the capabilities and, where the timer query comes from desktop GL core rather than
+// the GLES extension, routes the EXT entry points to their core equivalents.
+GlCapabilities detectCapabilities(const GlContext& context);
+
+}  // namespace skin

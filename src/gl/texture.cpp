@@ -1,0 +1,136 @@
+#include "gl/texture.hpp"
+
+#include <glm/gtc/packing.hpp>
+
+namespace skin {
+
+Texture2D::Texture2D(int width, int height, const TextureFormat& format, const void* pixels,
+                     const SamplerState& sampler, const std::string& label, bool mipmaps)
+    : name_(genTexture()), width_(width), height_(height), format_(&format), mipmaps_(mipmaps) {
+  glBindTexture(GL_TEXTURE_2D, name_.get());
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glTexImage2D(GL_TEXTURE_2D, 0, static_cast<GLint>(format.internal_format), width, height, 0,
+               format.format, format.type, pixels);
+  checkGl("glTexImage2D(" + label + ", " + std::to_string(width) + "x" + std::to_string(height) +
+          " " + format.name + ")");
+  if (mipmaps) glGenerateMipmap(GL_TEXTURE_2D);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, static_cast<GLint>(sampler.min_filter));
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, static_cast<GLint>(sampler.mag_filter));
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, static_cast<GLint>(sampler.wrap));
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, static_cast<GLint>(sampler.wrap));
+  checkGl("glTexParameteri(" + label + ")");
+}
+
+void Texture2D::bind(int unit) const {
+  glActiveTexture(GL_TEXTURE0 + static_cast<GLenum>(unit));
+  glBindTexture(GL_TEXTURE_2D, name_.get());
+}
+
+std::size_t Texture2D::bytes() const {
+  const std::size_t base = static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_) *
+                           format_->bytes_per_texel;
+  return mipmaps_ ? base * 4 / 3 : base;
+}
+
+namespace {
+
+void requireComplete(const std::string& label) {
+  const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
+  if (status != GL_FRAMEBUFFER_COMPLETE) {
+    throw GlError("glCheckFramebufferStatus(" + label + "): " + framebufferStatusName(status));
+  }
+}
+
+}  // namespace
+
+RenderTarget::RenderTarget(int width, int height, const TextureFormat& format,
+                           DepthAttachment depth, const std::string& label,
+                           const SamplerState& sampler)
+    : color_(width, height, format, nullptr, sampler, label),
+      framebuffer_(genFramebuffer()),
+      label_(label) {
+  glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_.get());
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, color_.name(), 0);
+  if (depth == DepthAttachment::kRenderbuffer24) {
+    depth_ = genRenderbuffer();
+    glBindRenderbuffer(GL_RENDERBUFFER, depth_.get());
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, width, height);
+    checkGl("glRenderbufferStorage(" + label + " depth)");
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_.get());
+  }
+  requireComplete(label + ", " + format.name);
+}
+
+void RenderTarget::bindForDrawing() const {
+  glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_.get());
+  glViewport(0, 0, width(), height());
+}
+
+std::size_t RenderTarget::bytes() const {
+  std::size_t total = color_.bytes();
+  if (depth_) total += static_cast<std::size_t>(width()) * height() * 4;
+  return total;
+}
+
+std::vector<std::uint8_t> RenderTarget::readRgba8() const {
+  std::vector<std::uint8_t> pixels(static_cast<std::size_t>(width()) * height() * 4);
+  glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_.get());
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  if (color_.format().type == GL_UNSIGNED_BYTE) {
+    glReadPixels(0, 0, width(), height(), GL_RGBA, GL_UNSIGNED_BYTE, pixels.data());
+    checkGl("glReadPixels(" + label_ + ")");
+    return pixels;
+  }
+  const std::vector<float> values = readRgbaFloat();
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    const float v = values[i] < 0.0f ? 0.0f : (values[i] > 1.0f ? 1.0f : values[i]);
+    pixels[i] = static_cast<std::uint8_t>(v * 255.0f + 0.5f);
+  }
+  return pixels;
+}
+
+std::vector<float> RenderTarget::readRgbaFloat() const {
+  const std::size_t count = static_cast<std::size_t>(width()) * height() * 4;
+  std::vector<float> values(count);
+  glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_.get());
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  if (color_.format().type == GL_UNSIGNED_BYTE) {
+    std::vector<std::uint8_t> bytes(count);
+    glReadPixels(0, 0, width(), height(), GL_RGBA, GL_UNSIGNED_BYTE, bytes.data());
+    checkGl("glReadPixels(" + label_ + ")");
+    for (std::size_t i = 0; i < count; ++i) values[i] = bytes[i] / 255.0f;
+    return values;
+  }
+  // Float targets: RGBA/FLOAT is the pair GLES guarantees with EXT_color_buffer_float; with
+  // only the half-float extension a driver may insist on its own read type.
+  glReadPixels(0, 0, width(), height(), GL_RGBA, GL_FLOAT, values.data());
+  if (glGetError() == GL_NO_ERROR) return values;
+  std::vector<std::uint16_t> halves(count);
+  glReadPixels(0, 0, width(), height(), GL_RGBA, GL_HALF_FLOAT, halves.data());
+  checkGl("glReadPixels(" + label_ + ", GL_HALF_FLOAT)");
+  for (std::size_t i = 0; i < count; ++i) values[i] = glm::unpackHalf1x16(halves[i]);
+  return values;
+}
+
+DepthTarget::DepthTarget(int size, const std::string& label)
+    : depth_(size, size, formats::kDepth24, nullptr, {GL_LINEAR, GL_LINEAR, GL_CLAMP_TO_EDGE},
+             label),
+      framebuffer_(genFramebuffer()) {
+  // Hardware comparison: a sampler2DShadow lookup returns the filtered (PCF) visibility.
+  glBindTexture(GL_TEXTURE_2D, depth_.name());
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
+  glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_.get());
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, depth_.name(), 0);
+  const GLenum none = GL_NONE;
+  glDrawBuffers(1, &none);
+  glReadBuffer(GL_NONE);
+  requireComplete(label + ", " + formats::kDepth24.name);
+}
+
+void DepthTarget::bindForDrawing() const {
+  glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_.get());
+  glViewport(0, 0, size(), size());
+}
+
+}  // namespace skin

@@ -1,0 +1,104 @@
+// 2D textures and the framebuffers that render into them.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "gl/objects.hpp"
+
+namespace skin {
+
+struct TextureFormat {
+  GLenum internal_format;
+  GLenum format;
+  GLenum type;
+  int bytes_per_texel;
+  const char* name;  // for reports: "RGBA16F"
+};
+
+namespace formats {
+inline constexpr TextureFormat kRgba8{GL_RGBA8, GL_RGBA, GL_UNSIGNED_BYTE, 4, "RGBA8"};
+inline constexpr TextureFormat kSrgba8{GL_SRGB8_ALPHA8, GL_RGBA, GL_UNSIGNED_BYTE, 4,
+                                       "SRGB8_ALPHA8"};
+inline constexpr TextureFormat kRgba16f{GL_RGBA16F, GL_RGBA, GL_HALF_FLOAT, 8, "RGBA16F"};
+inline constexpr TextureFormat kR8{GL_R8, GL_RED, GL_UNSIGNED_BYTE, 1, "R8"};
+inline constexpr TextureFormat kDepth24{GL_DEPTH_COMPONENT24, GL_DEPTH_COMPONENT, GL_UNSIGNED_INT,
+                                        4, "DEPTH_COMPONENT24"};
+}  // namespace formats
+
+struct SamplerState {
+  GLenum min_filter = GL_LINEAR;
+  GLenum mag_filter = GL_LINEAR;
+  GLenum wrap = GL_CLAMP_TO_EDGE;
+};
+
+class Texture2D {
+ public:
+  Texture2D() = default;
+  // `pixels` may be null (storage only). Rows bottom-to-top in GL terms; for images read from
+  // files that means row 0 of the file lands at t = 0, matching glTF's v = 0.
+  Texture2D(int width, int height, const TextureFormat& format, const void* pixels,
+            const SamplerState& sampler, const std::string& label, bool mipmaps = false);
+
+  void bind(int unit) const;
+  GLuint name() const { return name_.get(); }
+  int width() const { return width_; }
+  int height() const { return height_; }
+  const TextureFormat& format() const { return *format_; }
+  std::size_t bytes() const;
+  explicit operator bool() const { return static_cast<bool>(name_); }
+
+ private:
+  TextureName name_;
+  int width_ = 0;
+  int height_ = 0;
+  const TextureFormat* format_ = &formats::kRgba8;
+  bool mipmaps_ = false;
+};
+
+enum class DepthAttachment { kNone, kRenderbuffer24 };
+
+// A texture with a framebuffer that renders into it (and optionally a depth buffer).
+class RenderTarget {
+ public:
+  RenderTarget() = default;
+  RenderTarget(int width, int height, const TextureFormat& format, DepthAttachment depth,
+               const std::string& label, const SamplerState& sampler = {});
+
+  void bindForDrawing() const;  // framebuffer + viewport
+  const Texture2D& texture() const { return color_; }
+  int width() const { return color_.width(); }
+  int height() const { return color_.height(); }
+  std::size_t bytes() const;
+  explicit operator bool() const { return static_cast<bool>(framebuffer_); }
+
+  // Read back as linear floats, RGBA, row 0 = GL's bottom row. Works for 8-bit (÷255) and
+  // float targets.
+  std::vector<float> readRgbaFloat() const;
+  std::vector<std::uint8_t> readRgba8() const;
+
+ private:
+  Texture2D color_;
+  RenderbufferName depth_;
+  FramebufferName framebuffer_;
+  std::string label_;
+};
+
+// A depth texture with a framebuffer, sampled with hardware depth comparison (PCF).
+class DepthTarget {
+ public:
+  DepthTarget() = default;
+  DepthTarget(int size, const std::string& label);
+  void bindForDrawing() const;
+  const Texture2D& texture() const { return depth_; }
+  int size() const { return depth_.width(); }
+  std::size_t bytes() const { return depth_.bytes(); }
+  explicit operator bool() const { return static_cast<bool>(framebuffer_); }
+
+ private:
+  Texture2D depth_;
+  FramebufferName framebuffer_;
+};
+
+}  // namespace skin

@@ -1,0 +1,45 @@
+// The numbers behind the Poisson-disc blur (paper step 3): the tap pattern, the skin
+// diffusion profile it approximates, and the per-pass radii and weights fitted to it.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+namespace skin {
+
+// d'Eon & Luebke's six-Gaussian fit of the skin diffusion profile (GPU Gems 3, ch. 14):
+// variance per axis in mm^2 and RGB weight of each Gaussian; each channel's weights sum to 1.
+struct SkinProfileGaussian {
+  double variance_mm2;
+  glm::dvec3 weight;
+};
+const std::array<SkinProfileGaussian, 6>& skinProfile();
+// Variance per axis of the whole profile, per channel: sum of weight * variance.
+glm::dvec3 skinProfileVariance();
+
+// `count` taps in the unit disc: tap 0 is the centre, the rest a best-candidate (Mitchell)
+// Poisson-disc pattern, deterministic for a seed, scaled so the farthest tap lies on the rim.
+std::vector<glm::vec2> poissonDiscTaps(int count, std::uint32_t seed);
+
+struct BlurPassKernel {
+  float radius_mm = 0.0f;          // disc radius at kernel multiplier 1
+  std::vector<glm::vec2> taps;     // unit disc, rotated per pass to break up structure
+  std::vector<glm::vec3> weights;  // per tap, per channel, un-normalised
+  glm::dvec3 variance_mm2{0.0};    // per-axis variance of this pass's discrete filter
+};
+
+// Per-pass kernels for `passes` passes with `disc_taps` taps on the disc (plus the centre).
+// Fit: each pass gets 1/passes of the profile's per-channel variance, so the passes convolve
+// to the profile's variance in every channel (variances add under convolution); the disc
+// radius covers 2.5 sigma of the widest (red) channel and each channel's Gaussian tap weights
+// are solved so the discrete filter has exactly its target variance.
+std::vector<BlurPassKernel> fitBlurKernels(int passes, int disc_taps, float radius_scale = 1.0f);
+
+// Per-axis variance (mm^2) of a discrete, normalised filter with these taps and weights.
+glm::dvec3 discreteVariance(const std::vector<glm::vec2>& taps,
+                            const std::vector<glm::vec3>& weights, float radius_mm);
+
+}  // namespace skin

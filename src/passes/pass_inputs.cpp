@@ -1,0 +1,28 @@
+#include "passes/pass_inputs.hpp"
+
+#include "gl/program.hpp"
+
+namespace skin {
+
+void setLightingUniforms(const Program& program, const Lighting& lighting) {
+  program.set("u_light_count", lighting.count);
+  glUniform3fv(program.uniform("u_light_direction"), kMaxLights, &lighting.direction[0].x);
+  glUniform3fv(program.uniform("u_light_radiance"), kMaxLights, &lighting.radiance[0].x);
+  program.set("u_shadow_light", lighting.shadow_map ? lighting.shadow_light : -1);
+  program.set("u_shadow_map", unit::kShadowMap);
+  if (lighting.shadow_map) lighting.shadow_map->texture().bind(unit::kShadowMap);
+}
+
+void setMeshUniforms(const Program& program, const MeshDraw& draw) {
+  program.set("u_object_to_head", draw.object_to_head);
+  program.set("u_normal_matrix", draw.normal_matrix);
+  program.set("u_object_to_shadow", draw.object_to_shadow);
+  program.set("u_shadow_normal_offset", draw.shadow_normal_offset);
+  const MaterialTextures& m = draw.material;
+  program.set("u_has_normal_map", m.normal_map ? 1 : 0);
+  program.set("u_normal_map", unit::kNormalMap);
+  program.set("u_normal_scale", m.normal_scale);
+  if (m.normal_map) m.normal_map->bind(unit::kNormalMap);
+}
+
+}  // namespace skin

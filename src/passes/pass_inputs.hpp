@@ -1,0 +1,66 @@
+// What the passes draw, prepared by the renderer from the scene and the frame plan. Matrices
+// are computed on the CPU in double precision and handed over in the head's frame (world
+// orientation, origin at the head's centre), so the GPU never sees large world coordinates.
+#pragma once
+
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "gl/mesh_buffer.hpp"
+#include "gl/texture.hpp"
+
+namespace skin {
+
+inline constexpr int kMaxLights = 4;
+
+// Fixed texture units: GL forbids two sampler types on one unit, so every sampler of every
+// program has a unit of its own.
+namespace unit {
+inline constexpr int kAlbedo = 0;
+inline constexpr int kNormalMap = 1;
+inline constexpr int kSpecularMap = 2;
+inline constexpr int kLightMap = 3;
+inline constexpr int kShadowMap = 4;
+inline constexpr int kKernelSize = 5;
+inline constexpr int kStretch = 6;
+inline constexpr int kSource = 7;
+}  // namespace unit
+
+struct MaterialTextures {
+  const Texture2D* albedo = nullptr;
+  const Texture2D* normal_map = nullptr;
+  const Texture2D* specular_map = nullptr;
+  glm::vec4 base_color{1.0f};
+  float normal_scale = 1.0f;
+  float roughness = 0.35f;
+  float specular_intensity = 0.18f;
+};
+
+struct MeshDraw {
+  const MeshBuffer* mesh = nullptr;
+  glm::mat4 object_to_head{1.0f};
+  glm::mat3 normal_matrix{1.0f};
+  glm::mat4 object_to_shadow{1.0f};      // to shadow-map texture space [0,1]^3
+  glm::mat4 object_to_light_clip{1.0f};  // for rendering the shadow map
+  glm::mat4 object_to_clip{1.0f};        // camera
+  float shadow_normal_offset = 0.0f;     // object units
+  MaterialTextures material;
+};
+
+struct Lighting {
+  int count = 0;
+  glm::vec3 direction[kMaxLights];  // head frame (= world orientation), towards the light
+  glm::vec3 radiance[kMaxLights];   // colour * intensity
+  int shadow_light = -1;
+  const DepthTarget* shadow_map = nullptr;
+};
+
+}  // namespace skin
+
+namespace skin {
+class Program;
+// Uniforms every lit pass shares (light arrays, the shadow map) and every mesh pass shares.
+void setLightingUniforms(const Program& program, const Lighting& lighting);
+void setMeshUniforms(const Program& program, const MeshDraw& draw);
+}  // namespace skin

@@ -1,0 +1,43 @@
+#include "passes/poisson_blur_pass.hpp"
+
+#include <algorithm>
+
+namespace skin {
+
+PoissonBlurPass::PoissonBlurPass()
+    : program_("fullscreen.vert", "poisson_blur.frag"), empty_vertex_array_(genVertexArray()) {}
+
+void PoissonBlurPass::run(const RenderTarget& source, const RenderTarget& target,
+                          const BlurPassKernel& kernel, const BlurInputs& inputs,
+                          int dilate_texels) const {
+  if (kernel.taps.size() > static_cast<std::size_t>(kMaxTaps)) {
+    throw GlError("poisson blur: " + std::to_string(kernel.taps.size()) +
+                  " taps exceed the shader's " + std::to_string(kMaxTaps));
+  }
+  target.bindForDrawing();
+  glDisable(GL_DEPTH_TEST);
+  glDisable(GL_BLEND);
+  glDisable(GL_CULL_FACE);
+  program_.use();
+  source.texture().bind(unit::kSource);
+  inputs.stretch_map->bind(unit::kStretch);
+  program_.set("u_source", unit::kSource);
+  program_.set("u_stretch", unit::kStretch);
+  program_.set("u_kernel_size", unit::kKernelSize);
+  program_.set("u_use_kernel_map", inputs.kernel_size_map ? 1 : 0);
+  if (inputs.kernel_size_map) inputs.kernel_size_map->bind(unit::kKernelSize);
+  program_.set("u_constant_multiplier", inputs.constant_multiplier);
+  program_.set("u_tap_count", static_cast<int>(kernel.taps.size()));
+  program_.setArray("u_taps", kernel.taps);
+  program_.setArray("u_tap_weights", kernel.weights);
+  program_.set("u_radius_mm", kernel.radius_mm);
+  program_.set("u_texel_size", glm::vec2(1.0f / source.width(), 1.0f / source.height()));
+  program_.set("u_dilate", dilate_texels > 0 ? 1 : 0);
+  program_.set("u_dilate_texels", std::min(dilate_texels, 16));
+  glBindVertexArray(empty_vertex_array_.get());
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  glBindVertexArray(0);
+  checkGl("poisson blur pass");
+}
+
+}  // namespace skin

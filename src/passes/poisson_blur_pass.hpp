@@ -1,0 +1,32 @@
+// Paper step 3: one Poisson-disc pass over the light map, radius from the kernel-size map and
+// the stretch map; the first pass also dilates across chart borders.
+#pragma once
+
+#include "gl/program.hpp"
+#include "passes/blur_kernel.hpp"
+#include "passes/pass_inputs.hpp"
+
+namespace skin {
+
+struct BlurInputs {
+  const Texture2D* stretch_map = nullptr;      // required
+  const Texture2D* kernel_size_map = nullptr;  // null: constant multiplier
+  float constant_multiplier = 1.0f;
+};
+
+class PoissonBlurPass {
+ public:
+  static constexpr int kMaxTaps = 33;  // centre + 32, as in poisson_blur.frag
+
+  PoissonBlurPass();
+  // Reads `source`, writes `target` (same size). `dilate_texels` > 0 dilates charts by that
+  // many texels (the first pass).
+  void run(const RenderTarget& source, const RenderTarget& target, const BlurPassKernel& kernel,
+           const BlurInputs& inputs, int dilate_texels) const;
+
+ private:
+  Program program_;
+  VertexArrayName empty_vertex_array_;  // core profiles refuse draws with no VAO bound
+};
+
+}  // namespace skin

@@ -1,0 +1,102 @@
+// Runs frame plans: owns the scene's GPU resources, the render targets and the passes.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "gl/capabilities.hpp"
+#include "gl/mesh_buffer.hpp"
+#include "gl/pass_timer.hpp"
+#include "gl/texture.hpp"
+#include "passes/blur_kernel.hpp"
+#include "passes/pass_inputs.hpp"
+#include "render/frame_plan.hpp"
+#include "render/render_settings.hpp"
+#include "scene/scene.hpp"
+
+namespace skin {
+
+class ShadowPass;
+class IrradiancePass;
+class StretchMapPass;
+class PoissonBlurPass;
+class FinalPass;
+class TextureViewPass;
+
+struct FrameStats {
+  int frame = 0;
+  std::vector<PassTiming> passes;  // in execution order
+  double gpu_ms = 0.0;             // sum of the passes
+  double cpu_ms = 0.0;             // wall time of renderFrame, glFinish included
+};
+
+class Renderer {
+ public:
+  Renderer(const GlCapabilities& caps, const Scene& scene, const RenderSettings& settings);
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  // Runs one frame; when `dump_dir` is set, writes every stage as a PNG there.
+  FrameStats renderFrame(const std::string& dump_dir = "");
+
+  // The final image, RGBA8 sRGB, row 0 at the top.
+  std::vector<std::uint8_t> finalImageRgba8() const;
+  // The light map the final pass sampled, linear irradiance RGBA (alpha = coverage), row 0 =
+  // v = 0. Empty for the plain technique.
+  std::vector<float> lightMapLinear() const;
+
+  const FramePlan& plan() const { return plan_; }
+  const TextureFormat& lightMapFormat() const { return *light_map_format_; }
+  const char* timingMethod() const { return timer_.method(); }
+  const std::vector<BlurPassKernel>& blurKernels() const { return kernels_; }
+  std::size_t renderTargetBytes() const;
+  const std::vector<std::string>& warnings() const { return warnings_; }
+
+  // Replaces the scene's lights / camera between frames.
+  void setLights(const std::vector<DirectionalLight>& lights);
+  void setCamera(const Camera& camera);
+
+ private:
+  struct GpuObject;
+  void prepareDraws();
+  void dumpStage(const std::string& dir, const std::string& name, const RenderTarget& target,
+                 bool light_map) const;
+
+  GlCapabilities caps_;
+  RenderSettings settings_;
+  Scene scene_;
+  FramePlan plan_;
+  const TextureFormat* light_map_format_;
+  float encode_scale_ = 1.0f;
+  glm::dvec3 head_center_{0.0};
+  double head_radius_ = 0.1;
+
+  std::vector<std::unique_ptr<GpuObject>> objects_;
+  std::vector<MeshDraw> all_draws_;
+  std::vector<MeshDraw> skin_draws_;
+  Lighting lighting_;
+  glm::vec3 camera_position_head_{0.0f};
+
+  std::unique_ptr<ShadowPass> shadow_pass_;
+  std::unique_ptr<IrradiancePass> irradiance_pass_;
+  std::unique_ptr<StretchMapPass> stretch_pass_;
+  std::unique_ptr<PoissonBlurPass> blur_pass_;
+  std::unique_ptr<FinalPass> final_pass_;
+  mutable std::unique_ptr<TextureViewPass> view_pass_;
+
+  DepthTarget shadow_map_;
+  RenderTarget light_map_[2];  // ping-pong; [0] receives the irradiance
+  RenderTarget stretch_map_;
+  RenderTarget final_target_;
+  std::vector<BlurPassKernel> kernels_;
+  const Texture2D* kernel_size_map_ = nullptr;
+  int final_light_map_ = 0;  // which of light_map_ the final pass sampled
+  PassTimer timer_;
+  int frame_ = 0;
+  std::vector<std::string> warnings_;
+};
+
+}  // namespace skin
