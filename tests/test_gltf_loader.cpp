@@ -623,6 +623,20 @@ TEST(BadInput, HugeImageDimensionsAreRefusedBeforeDecoding) {
   EXPECT_MESSAGE([&] { loadBytes(claim(100000)); }, "gen.glb", "image 0", "cannot decode");
 }
 
+// Both found by fuzz/: tinygltf reads an image's view unchecked, stb allocates a PNG
+// chunk's declared length before reading it.
+TEST(BadInput, ImageViewsOutsideTheBufferAndLyingPngChunks) {
+  GltfFile f = quad();
+  f.image(png(1, 1, 3, {1, 2, 3}));
+  f.doc["bufferViews"].back()["byteLength"] = 100000;
+  EXPECT_MESSAGE([&] { loadBytes(f.glb()); }, "gen.glb", "image 0", "lies outside buffer 0");
+  std::vector<std::uint8_t> p = png(1, 1, 3, {1, 2, 3});
+  p[33] = 0x7F;  // the chunk after IHDR (IDAT) claims ~2 GB
+  GltfFile g = quad();
+  g.image(p);
+  EXPECT_MESSAGE([&] { loadBytes(g.glb()); }, "image 0", "truncated or corrupt PNG");
+}
+
 TEST(BadInput, NodeCyclesAndBadReferences) {
   GltfFile f = quad();
   f.doc["nodes"][0]["children"] = {0};

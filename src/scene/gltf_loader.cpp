@@ -32,6 +32,8 @@
 #define STB_IMAGE_STATIC
 #define STB_IMAGE_IMPLEMENTATION
 #define STBI_NO_STDIO
+#define STBI_ONLY_PNG  // the two formats glTF 2.0 allows
+#define STBI_ONLY_JPEG
 #include <stb_image.h>
 #pragma GCC diagnostic pop
 
@@ -170,12 +172,33 @@ bool fsWriteWholeFile(std::string* err, const std::string&, const std::vector<un
   return false;
 }
 
+// stb grows its PNG data buffer to each chunk's declared length before reading it, so a
+// 100-byte PNG can make it allocate gigabytes: check that every chunk fits the data first.
+bool pngChunksFit(const unsigned char* bytes, std::size_t size) {
+  static const unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
+  if (size < 8 || std::memcmp(bytes, kSignature, 8) != 0) return true;  // not a PNG
+  std::size_t at = 8;
+  while (at + 12 <= size) {
+    const std::size_t length = (static_cast<std::size_t>(bytes[at]) << 24) |
+                               (static_cast<std::size_t>(bytes[at + 1]) << 16) |
+                               (static_cast<std::size_t>(bytes[at + 2]) << 8) | bytes[at + 3];
+    if (length > size - at - 12) return false;
+    if (std::memcmp(bytes + at + 4, "IEND", 4) == 0) return true;
+    at += 12 + length;
+  }
+  return true;  // a missing IEND is stb's to report
+}
+
 // Decodes with stb but checks the header first, so a PNG that claims 100000×100000 pixels
 // is refused instead of allocated. Keeps the file's channel count and 8 bits per channel.
 bool decodeImage(tinygltf::Image* image, const int image_idx, std::string* err, std::string*, int,
                  int, const unsigned char* bytes, int size, void* user) {
   const auto* ctx = static_cast<const CallbackContext*>(user);
   int w = 0, h = 0, comp = 0;
+  if (size <= 0 || !pngChunksFit(bytes, static_cast<std::size_t>(size))) {
+    if (err) *err += "image " + std::to_string(image_idx) + ": truncated or corrupt PNG\n";
+    return false;
+  }
   if (!stbi_info_from_memory(bytes, size, &w, &h, &comp)) {
     if (err) {
       *err += "image " + std::to_string(image_idx) + ": cannot decode (" + stbi_failure_reason() +
@@ -361,6 +384,7 @@ class GltfLoader {
     if (!in.doc.is_object()) fail("JSON error: the top level is not an object");
     checkRequiredExtensions(in.doc);
     checkDeclaredSizes(in);
+    checkImageViews(in.doc);
     return in;
   }
 
@@ -415,6 +439,44 @@ class GltfLoader {
         } else if (declared > static_cast<double>(options_.max_file_bytes)) {
           fail(where + " is over the limit of " + std::to_string(options_.max_file_bytes));
         }
+      }
+    }
+  }
+
+  // tinygltf 2.7 hands an image's buffer view to the decoder without checking it lies in
+  // its buffer (found by fuzz/): check before it reads out of bounds.
+  void checkImageViews(const json& doc) const {
+    const auto images = doc.find("images");
+    if (images == doc.end() || !images->is_array()) return;
+    const auto number = [](const json* j, const char* key, double fallback) {
+      if (!j || !j->is_object()) return -1.0;
+      const auto it = j->find(key);
+      if (it == j->end()) return fallback;
+      return it->is_number() ? it->get<double>() : -1.0;
+    };
+    const auto entry = [&](const char* array, double index) -> const json* {
+      const auto a = doc.find(array);
+      if (a == doc.end() || !a->is_array() || index < 0 ||
+          index >= static_cast<double>(a->size())) {
+        return nullptr;
+      }
+      return &(*a)[static_cast<std::size_t>(index)];
+    };
+    for (std::size_t i = 0; i < images->size(); ++i) {
+      const json* image = &(*images)[i];
+      if (!image->is_object() || !image->contains("bufferView")) continue;
+      const std::string where = "image " + std::to_string(i);
+      const double view_index = number(image, "bufferView", -1);
+      const json* view = entry("bufferViews", view_index);
+      if (!view) fail(where + ": buffer view " + (*image)["bufferView"].dump() + " does not exist");
+      const double buffer_index = number(view, "buffer", -1);
+      const json* buffer = entry("buffers", buffer_index);
+      if (!buffer) fail(where + ": buffer view refers to a buffer that does not exist");
+      const double offset = number(view, "byteOffset", 0), length = number(view, "byteLength", -1);
+      const double size = number(buffer, "byteLength", -1);
+      if (offset < 0 || length < 0 || size < 0 || offset + length > size) {
+        fail(where + ": buffer view " + (*image)["bufferView"].dump() + " lies outside buffer " +
+             std::to_string(static_cast<long long>(buffer_index)));
       }
     }
   }
@@ -921,6 +983,7 @@ class GltfLoader {
     }
     int w = 0, h = 0, comp = 0;
     const int size = static_cast<int>(bytes.size());
+    if (!pngChunksFit(bytes.data(), bytes.size())) sfail("'" + relative + "' is a truncated PNG");
     if (!stbi_info_from_memory(bytes.data(), size, &w, &h, &comp)) {
       sfail("cannot decode '" + relative + "' (" + stbi_failure_reason() + ")");
     }
@@ -1322,7 +1385,10 @@ Sidecar parseSidecar(const std::string& path, const LoadOptions& options,
   const auto parseEntry = [&](const std::string& what, const json& j) {
     SidecarEntry e;
     if (!j.is_object()) sfail(what + " is not an object");
-    for (const auto& [key, value] : j.items()) {
+    for (auto item = j.begin(); item != j.end(); ++item) {
+      // Named copies: C++17 lambdas cannot capture structured bindings.
+      const std::string key = item.key();
+      const json& value = item.value();
       const auto str = [&]() {
         if (!value.is_string()) sfail(what + " " + key + " is not a string");
         return value.get<std::string>();
