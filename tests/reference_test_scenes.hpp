@@ -36,8 +36,7 @@ inline Mesh makeSphereMesh(float radius_m, int rings, int segments) {
 }
 
 // A square in the z = z_m plane, centred on (cx, cy), facing +z, cut into n x n quads.
-inline Mesh makePlaneMesh(float size_m, int n, float z_m = 0.0f, float cx = 0.0f,
-                          float cy = 0.0f) {
+inline Mesh makePlaneMesh(float size_m, int n, float z_m = 0.0f, float cx = 0.0f, float cy = 0.0f) {
   Mesh mesh;
   mesh.name = "plane";
   for (int j = 0; j <= n; ++j) {

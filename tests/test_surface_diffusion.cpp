@@ -78,7 +78,8 @@ TEST(SurfaceDiffusion, ConstantIrradianceOnAClosedSphereStaysConstant) {
   for (DiffusionSample& s : samples) s.irradiance = glm::dvec3(0.7, 0.5, 0.3);
   const SurfaceDiffusion diffusion(samples);
   for (std::size_t i = 0; i < samples.size(); i += 97) {
-    const glm::dvec3 m = diffusion.diffusedIrradiance(samples[i].position_mm, glm::dvec3(0.7, 0.5, 0.3));
+    const glm::dvec3 m =
+        diffusion.diffusedIrradiance(samples[i].position_mm, glm::dvec3(0.7, 0.5, 0.3));
     EXPECT_NEAR(m.r, 0.7, 0.007);
     EXPECT_NEAR(m.g, 0.5, 0.005);
     EXPECT_NEAR(m.b, 0.3, 0.003);

@@ -24,8 +24,8 @@ struct BvhTriangle {
 
 struct RayHit {
   double t = 0.0;
-  double u = 0.0;  // barycentric weight of b
-  double v = 0.0;  // barycentric weight of c
+  double u = 0.0;              // barycentric weight of b
+  double v = 0.0;              // barycentric weight of c
   std::uint32_t triangle = 0;  // index in the list the hierarchy was built from
 };
 

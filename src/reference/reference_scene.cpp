@@ -1,0 +1,141 @@
+#include "reference/reference_scene.hpp"
+
+#include <cmath>
+
+namespace skin {
+namespace {
+
+bool finite(const glm::dvec3& v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+
+}  // namespace
+
+ReferenceScene::ReferenceScene(const Scene& scene) : scene_(&scene) {
+  std::vector<BvhTriangle> triangles;
+  glm::dvec3 lo(1e300), hi(-1e300);
+  for (std::uint32_t o = 0; o < scene.objects.size(); ++o) {
+    const SceneObject& object = scene.objects[o];
+    const Mesh& mesh = object.mesh;
+    const glm::dmat4 model(object.model);
+    const glm::dmat3 normal_matrix = glm::transpose(glm::inverse(glm::dmat3(model)));
+    ObjectGeometry geometry;
+    geometry.mesh = &mesh;
+    geometry.first_global_triangle = static_cast<std::uint32_t>(triangle_object_.size());
+    geometry.positions.reserve(mesh.positions.size());
+    for (const glm::vec3& p : mesh.positions) {
+      geometry.positions.push_back(glm::dvec3(model * glm::dvec4(glm::dvec3(p), 1.0)));
+    }
+    for (const glm::vec3& n : mesh.normals)
+      geometry.normals.push_back(normal_matrix * glm::dvec3(n));
+    const std::size_t vertex_count = mesh.positions.size();
+    for (std::uint32_t t = 0; t < mesh.triangleCount(); ++t) {
+      const std::uint32_t* idx = &mesh.indices[3 * static_cast<std::size_t>(t)];
+      if (idx[0] >= vertex_count || idx[1] >= vertex_count || idx[2] >= vertex_count) continue;
+      const BvhTriangle tri{geometry.positions[idx[0]], geometry.positions[idx[1]],
+                            geometry.positions[idx[2]]};
+      if (!finite(tri.a) || !finite(tri.b) || !finite(tri.c)) continue;
+      lo = glm::min(lo, glm::min(tri.a, glm::min(tri.b, tri.c)));
+      hi = glm::max(hi, glm::max(tri.a, glm::max(tri.b, tri.c)));
+      triangles.push_back(tri);
+      triangle_object_.push_back(o);
+      triangle_local_.push_back(t);
+    }
+    objects_.push_back(std::move(geometry));
+  }
+  // Shadow rays start this far off the surface: far above double rounding at the scene's size,
+  // far below anything the profile or a pixel resolves (1 µm for a 0.2 m head).
+  if (!triangles.empty()) ray_offset_m_ = std::max(1e-5 * glm::length(hi - lo), 1e-9);
+  bvh_ = TriangleBvh(std::move(triangles));
+  for (const DirectionalLight& light : scene.lights) {
+    Light l;
+    const glm::dvec3 d(light.direction);
+    const double len = glm::length(d);
+    l.direction = len > 0.0 && std::isfinite(len) ? d / len : glm::dvec3(0.0);
+    l.radiance = glm::dvec3(light.color) * static_cast<double>(light.intensity);
+    l.casts_shadow = light.casts_shadow;
+    lights_.push_back(l);
+  }
+}
+
+BvhTriangle ReferenceScene::worldTriangle(std::uint32_t object, std::uint32_t triangle) const {
+  const ObjectGeometry& g = objects_[object];
+  const std::uint32_t* idx = &g.mesh->indices[3 * static_cast<std::size_t>(triangle)];
+  return {g.positions[idx[0]], g.positions[idx[1]], g.positions[idx[2]]};
+}
+
+SurfaceHit ReferenceScene::surfacePoint(std::uint32_t object, std::uint32_t triangle, double u,
+                                        double v) const {
+  const BvhTriangle tri = worldTriangle(object, triangle);
+  SurfaceHit hit;
+  hit.object = object;
+  hit.triangle = triangle;
+  hit.u = u;
+  hit.v = v;
+  hit.position = tri.a * (1.0 - u - v) + tri.b * u + tri.c * v;
+  const glm::dvec3 n = glm::cross(tri.b - tri.a, tri.c - tri.a);
+  const double len = glm::length(n);
+  hit.geometric_normal = len > 0.0 ? n / len : glm::dvec3(0.0);
+  return hit;
+}
+
+std::optional<SurfaceHit> ReferenceScene::trace(const Ray& ray, bool cull_back_faces) const {
+  const std::optional<RayHit> h = bvh_.closestHit(ray, cull_back_faces);
+  if (!h) return std::nullopt;
+  SurfaceHit hit =
+      surfacePoint(triangle_object_[h->triangle], triangle_local_[h->triangle], h->u, h->v);
+  hit.t = h->t;
+  return hit;
+}
+
+glm::dvec3 ReferenceScene::shadingNormal(const SurfaceHit& hit) const {
+  const ObjectGeometry& g = objects_[hit.object];
+  const std::uint32_t* idx = &g.mesh->indices[3 * static_cast<std::size_t>(hit.triangle)];
+  if (g.normals.size() != g.positions.size()) return glm::dvec3(0.0);
+  const glm::dvec3 n = g.normals[idx[0]] * (1.0 - hit.u - hit.v) + g.normals[idx[1]] * hit.u +
+                       g.normals[idx[2]] * hit.v;
+  const double len = glm::length(n);
+  if (!(len > 1e-8) || !std::isfinite(len)) return glm::dvec3(0.0);
+  return n / len;
+}
+
+glm::dvec2 ReferenceScene::uv0(const SurfaceHit& hit) const {
+  const ObjectGeometry& g = objects_[hit.object];
+  const Mesh& mesh = *g.mesh;
+  if (mesh.uv0.size() != mesh.positions.size()) return glm::dvec2(0.0);
+  const std::uint32_t* idx = &mesh.indices[3 * static_cast<std::size_t>(hit.triangle)];
+  return glm::dvec2(mesh.uv0[idx[0]]) * (1.0 - hit.u - hit.v) +
+         glm::dvec2(mesh.uv0[idx[1]]) * hit.u + glm::dvec2(mesh.uv0[idx[2]]) * hit.v;
+}
+
+SurfaceIrradiance ReferenceScene::irradiance(const SurfaceHit& hit,
+                                             const glm::dvec3& normal) const {
+  SurfaceIrradiance result;
+  result.visibility.assign(lights_.size(), 1.0);
+  for (std::size_t i = 0; i < lights_.size(); ++i) {
+    const Light& light = lights_[i];
+    const double n_dot_l = glm::dot(normal, light.direction);
+    if (!light.casts_shadow) {
+      if (n_dot_l > 0.0) result.irradiance += light.radiance * n_dot_l;
+      continue;
+    }
+    // Facing away: self-shadowed, no ray needed (nothing downstream uses light from behind).
+    if (!(n_dot_l > 0.0)) {
+      result.visibility[i] = 0.0;
+      continue;
+    }
+    // Start on the light's side of the triangle's plane, so the ray cannot hit its own triangle.
+    const double side = glm::dot(hit.geometric_normal, light.direction) >= 0.0 ? 1.0 : -1.0;
+    Ray ray;
+    ray.origin = hit.position + hit.geometric_normal * (side * ray_offset_m_);
+    ray.direction = light.direction;
+    if (bvh_.occluded(ray)) {
+      result.visibility[i] = 0.0;
+      continue;
+    }
+    result.irradiance += light.radiance * n_dot_l;
+  }
+  return result;
+}
+
+}  // namespace skin

@@ -1,0 +1,74 @@
+// The scene as the reference renderer traces it: every object's triangles in world space in
+// double precision under one BVH, with what a hit needs for shading (interpolated normal, uv0,
+// the object's material) and irradiance with ray-cast shadows.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "reference/bvh.hpp"
+#include "scene/scene.hpp"
+
+namespace skin {
+
+struct SurfaceHit {
+  std::uint32_t object = 0;
+  std::uint32_t triangle = 0;  // within the object's mesh
+  double u = 0.0, v = 0.0;     // barycentric weights of the triangle's 2nd and 3rd vertex
+  double t = 0.0;
+  glm::dvec3 position{0.0};
+  glm::dvec3 geometric_normal{0.0};  // unit, counter-clockwise side
+};
+
+struct SurfaceIrradiance {
+  glm::dvec3 irradiance{0.0};      // Σ radiance · max(N·L, 0) · V
+  std::vector<double> visibility;  // per light: 1 lit, 0 shadowed or facing away (casters);
+                                   // always 1 for lights that cast no shadow
+};
+
+class ReferenceScene {
+ public:
+  explicit ReferenceScene(const Scene& scene);
+
+  std::optional<SurfaceHit> trace(const Ray& ray, bool cull_back_faces) const;
+  // The mesh's vertex normals (through the model's normal matrix) interpolated and normalised;
+  // zero where they cancel or are not finite, the way the shaders treat such normals.
+  glm::dvec3 shadingNormal(const SurfaceHit& hit) const;
+  glm::dvec2 uv0(const SurfaceHit& hit) const;
+  // E at a surface point: every light, shadowed by ray casting towards it against all meshes
+  // (from the point offset along the geometric normal, to the light's side) when it casts
+  // shadows.
+  SurfaceIrradiance irradiance(const SurfaceHit& hit, const glm::dvec3& normal) const;
+  // A point on object `object`'s triangle `triangle` at barycentrics (u, v).
+  SurfaceHit surfacePoint(std::uint32_t object, std::uint32_t triangle, double u, double v) const;
+
+  const Scene& scene() const { return *scene_; }
+  std::size_t triangleCount() const { return triangle_object_.size(); }
+  // World-space corners of object `object`'s triangle `triangle`.
+  BvhTriangle worldTriangle(std::uint32_t object, std::uint32_t triangle) const;
+
+  struct Light {
+    glm::dvec3 direction{0.0};  // unit, towards the light (zero for a zero-length input)
+    glm::dvec3 radiance{0.0};
+    bool casts_shadow = false;
+  };
+  const std::vector<Light>& lights() const { return lights_; }
+
+ private:
+  struct ObjectGeometry {
+    std::vector<glm::dvec3> positions;  // world
+    std::vector<glm::dvec3> normals;    // normal matrix · n, not renormalised (as the GPU)
+    const Mesh* mesh = nullptr;
+    std::uint32_t first_global_triangle = 0;
+  };
+  const Scene* scene_;
+  std::vector<ObjectGeometry> objects_;
+  std::vector<std::uint32_t> triangle_object_;  // global triangle → object
+  std::vector<std::uint32_t> triangle_local_;   // global triangle → triangle in its mesh
+  std::vector<Light> lights_;
+  double ray_offset_m_ = 1e-6;
+  TriangleBvh bvh_;
+};
+
+}  // namespace skin

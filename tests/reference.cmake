@@ -1,0 +1,5 @@
+# The CPU reference renderer and the image metrics (issue 6): CPU only, no GL context.
+skin_add_test(test_bvh SOURCES test_bvh.cpp LIBS skin_reference)
+skin_add_test(test_surface_diffusion SOURCES test_surface_diffusion.cpp LIBS skin_reference)
+skin_add_test(test_reference SOURCES test_reference.cpp LIBS skin_reference)
+skin_add_test(test_image_metrics SOURCES test_image_metrics.cpp LIBS skin_reference)

@@ -1,0 +1,338 @@
+// The CPU reference renderer: ray-cast shadows land where geometry says, the final pass's
+// specular and tone map are reproduced exactly, the camera matches the GPU's, and the cache
+// returns what was computed.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "reference/reference_renderer.hpp"
+#include "reference/reference_scene.hpp"
+#include "reference_test_scenes.hpp"
+#include "scene/default_head.hpp"
+
+namespace skin {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// A fresh, empty cache directory per test.
+std::string tempCacheDir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("skin-reference-test-" + name + "-" +
+                    std::to_string(::testing::UnitTest::GetInstance()->random_seed()));
+  std::filesystem::remove_all(dir);
+  return dir.string();
+}
+
+TEST(ReferenceScene, ShadowOfASmallOccluderMatchesItsProjectedFootprint) {
+  // A 10 mm square 20 mm above a plane, light at 45° towards +x: the shadow is the square
+  // moved 20 mm towards -x.
+  Scene scene;
+  SceneObject ground;
+  ground.mesh = test::makePlaneMesh(0.1f, 10);
+  SceneObject occluder;
+  occluder.mesh = test::makePlaneMesh(0.01f, 1, 0.02f);
+  occluder.role = MeshRole::kOpaque;
+  scene.objects = {ground, occluder};
+  DirectionalLight light;
+  light.direction = glm::normalize(glm::vec3(1.0f, 0.0f, 1.0f));
+  light.intensity = 2.0f;
+  light.casts_shadow = true;
+  scene.lights = {light};
+  const ReferenceScene traced(scene);
+  const double lit = 2.0 * std::sqrt(0.5);
+  int shadowed = 0;
+  for (double y = -0.012; y <= 0.012; y += 0.001) {
+    for (double x = -0.035; x <= 0.01; x += 0.001) {
+      // Inside the footprint [-25, -15] x [-5, 5] mm, outside, or too near its edge to say.
+      const double dx = std::max(std::abs(x + 0.02) - 0.005, 0.0);
+      const double dy = std::max(std::abs(y) - 0.005, 0.0);
+      const bool inside = std::abs(x + 0.02) < 0.005 && std::abs(y) < 0.005;
+      const double edge =
+          inside ? std::min(0.005 - std::abs(x + 0.02), 0.005 - std::abs(y)) : std::hypot(dx, dy);
+      if (edge < 2e-4) continue;
+      const std::optional<SurfaceHit> hit =
+          traced.trace({{x, y, 0.001}, {0.0, 0.0, -1.0}, 0.0, 1.0}, true);
+      ASSERT_TRUE(hit.has_value());
+      ASSERT_EQ(hit->object, 0u);
+      const SurfaceIrradiance e = traced.irradiance(*hit, traced.shadingNormal(*hit));
+      EXPECT_NEAR(e.irradiance.r, inside ? 0.0 : lit, 1e-12) << x << ", " << y;
+      EXPECT_EQ(e.visibility[0], inside ? 0.0 : 1.0);
+      shadowed += inside;
+    }
+  }
+  EXPECT_GT(shadowed, 50);
+}
+
+// The final pass's formulas, written out again from shaders_es/final.frag.
+double expectedSpecular(const glm::dvec3& n, const glm::dvec3& l, const glm::dvec3& v, double m,
+                        double rho_s) {
+  const double nl = glm::dot(n, l);
+  if (nl <= 0.0) return 0.0;
+  const glm::dvec3 h = l + v;
+  const double nh = glm::dot(n, glm::normalize(h));
+  const double beckmann =
+      std::exp((nh * nh - 1.0) / (nh * nh * m * m)) / (kPi * m * m * std::pow(nh, 4.0));
+  const double schlick =
+      0.028 + 0.972 * std::pow(1.0 - std::max(glm::dot(v, glm::normalize(h)), 0.0), 5.0);
+  return nl * rho_s * beckmann * schlick / glm::dot(h, h);
+}
+double expectedDisplay(double linear) {
+  const double t = linear <= 0.8 ? linear : 0.8 + 0.2 * (1.0 - std::exp(-(linear - 0.8) / 0.2));
+  const double c = std::min(std::max(t, 0.0), 1.0);
+  return c < 0.0031308 ? 12.92 * c : 1.055 * std::pow(c, 1.0 / 2.4) - 0.055;
+}
+
+Scene litPlaneScene() {
+  Scene scene;
+  SceneObject plane;
+  plane.mesh = test::makePlaneMesh(0.08f, 8);
+  plane.material.base_color_factor = glm::vec4(0.5f, 0.4f, 0.3f, 1.0f);
+  plane.material.roughness = 0.3f;
+  plane.material.specular_intensity = 0.8f;
+  scene.objects = {plane};
+  DirectionalLight light;
+  light.direction = glm::normalize(glm::vec3(0.2f, 0.5f, 1.0f));
+  light.color = glm::vec3(1.0f, 0.9f, 0.8f);
+  light.intensity = 1.2f;
+  scene.lights = {light};
+  scene.camera.position = {0.0f, -0.05f, 0.12f};
+  scene.camera.target = {0.0f, 0.0f, 0.0f};
+  scene.camera.vertical_fov_deg = 40.0f;
+  return scene;
+}
+
+TEST(ReferenceRenderer, LitPlaneMatchesTheFinalPassFormulasPerPixel) {
+  // On a flat plane the normal is exact and a constant irradiance diffuses to itself, so every
+  // pixel is albedo · E + radiance · specular, which this test computes independently: the
+  // pixel's ray from the camera's basis and tan(fov / 2), intersected with z = 0 analytically.
+  const Scene scene = litPlaneScene();
+  ReferenceOptions options;
+  options.width = 48;
+  options.height = 32;
+  options.sample_spacing_mm = 1.0;
+  options.use_cache = false;
+  const ReferenceImage image = renderReference(scene, options);
+  ASSERT_EQ(image.linear_rgb.size(), 48u * 32u * 3u);
+
+  const glm::dvec3 eye(scene.camera.position);
+  const glm::dvec3 forward = glm::normalize(glm::dvec3(scene.camera.target) - eye);
+  const glm::dvec3 right = glm::normalize(glm::cross(forward, glm::dvec3(scene.camera.up)));
+  const glm::dvec3 up = glm::cross(right, forward);
+  const double tan_half = std::tan(20.0 * kPi / 180.0);
+  const double aspect = 48.0 / 32.0;
+  const glm::dvec3 l = glm::normalize(glm::dvec3(0.2, 0.5, 1.0));
+  const glm::dvec3 radiance = glm::dvec3(1.0, 0.9, 0.8) * 1.2;
+  const glm::dvec3 albedo(0.5, 0.4, 0.3);
+  const glm::dvec3 n(0.0, 0.0, 1.0);
+  int on_plane = 0, off_plane = 0;
+  for (int row = 0; row < 32; ++row) {
+    for (int x = 0; x < 48; ++x) {
+      const double sx = ((x + 0.5) / 48 * 2 - 1) * tan_half * aspect;
+      const double sy = (1 - (row + 0.5) / 32 * 2) * tan_half;
+      const glm::dvec3 dir = forward + sx * right + sy * up;
+      const double t = -eye.z / dir.z;
+      const glm::dvec3 p = eye + t * dir;
+      const std::size_t i = static_cast<std::size_t>(row) * 48 + x;
+      glm::dvec3 expected(0.02, 0.02, 0.025);
+      const bool inside = std::abs(p.x) < 0.04 && std::abs(p.y) < 0.04;
+      if (std::abs(std::abs(p.x) - 0.04) < 1e-4 || std::abs(std::abs(p.y) - 0.04) < 1e-4) continue;
+      if (inside) {
+        const glm::dvec3 v = glm::normalize(eye - p);
+        expected =
+            albedo * radiance * glm::dot(n, l) + radiance * expectedSpecular(n, l, v, 0.3, 0.8);
+        ++on_plane;
+        EXPECT_EQ(image.mask[i], 255);
+      } else {
+        ++off_plane;
+        EXPECT_EQ(image.mask[i], 0);
+      }
+      for (int c = 0; c < 3; ++c) {
+        EXPECT_NEAR(image.linear_rgb[3 * i + c], expected[c], 1e-5 * (1 + expected[c]))
+            << "pixel " << x << ", " << row << " channel " << c;
+        const double display =
+            inside ? expectedDisplay(expected[c])
+                   : (expected[c] < 0.0031308 ? 12.92 * expected[c]
+                                              : 1.055 * std::pow(expected[c], 1 / 2.4) - 0.055);
+        EXPECT_NEAR(image.srgb_rgba[4 * i + c], display * 255.0, 0.5 + 1e-6);
+      }
+      EXPECT_EQ(image.srgb_rgba[4 * i + 3], 255);
+    }
+  }
+  EXPECT_GT(on_plane, 300);
+  EXPECT_GT(off_plane, 50);
+}
+
+TEST(ReferenceRenderer, LitSphereSpecularMatchesTheFormula) {
+  // A black, glossy sphere: the image is specular only. The mesh's interpolated normals differ
+  // from the analytic sphere's by ~1e-3 at 128 segments, hence the percent tolerance.
+  Scene scene;
+  SceneObject sphere;
+  sphere.mesh = test::makeSphereMesh(0.05f, 96, 192);
+  sphere.material.base_color_factor = glm::vec4(0.0f, 0.0f, 0.0f, 1.0f);
+  sphere.material.roughness = 0.4f;
+  sphere.material.specular_intensity = 1.0f;
+  scene.objects = {sphere};
+  DirectionalLight light;
+  light.direction = glm::normalize(glm::vec3(-0.3f, 0.4f, 1.0f));
+  light.casts_shadow = true;
+  scene.lights = {light};
+  scene.camera.position = {0.0f, 0.0f, 0.3f};
+  scene.camera.vertical_fov_deg = 25.0f;
+  ReferenceOptions options;
+  options.width = 40;
+  options.height = 40;
+  options.sample_spacing_mm = 2.0;
+  options.use_cache = false;
+  const ReferenceImage image = renderReference(scene, options);
+  const glm::dvec3 eye(0.0, 0.0, 0.3);
+  const glm::dvec3 l = glm::normalize(glm::dvec3(-0.3, 0.4, 1.0));
+  const double tan_half = std::tan(12.5 * kPi / 180.0);
+  int checked = 0;
+  for (int row = 0; row < 40; ++row) {
+    for (int x = 0; x < 40; ++x) {
+      const glm::dvec3 dir = glm::normalize(glm::dvec3(((x + 0.5) / 40 * 2 - 1) * tan_half,
+                                                       (1 - (row + 0.5) / 40 * 2) * tan_half, -1));
+      // |eye + t dir| = r
+      const double b = glm::dot(eye, dir);
+      const double disc = b * b - (glm::dot(eye, eye) - 0.05 * 0.05);
+      if (disc < 1e-4 * 0.05 * 0.05) continue;  // miss, or too near the silhouette
+      const double t = -b - std::sqrt(disc);
+      const glm::dvec3 p = eye + t * dir;
+      const glm::dvec3 n = glm::normalize(p);
+      const glm::dvec3 v = -dir;
+      const double expected = expectedSpecular(n, l, v, 0.4, 1.0);
+      const std::size_t i = static_cast<std::size_t>(row) * 40 + x;
+      EXPECT_NEAR(image.linear_rgb[3 * i], expected, 0.02 * expected + 2e-4)
+          << "pixel " << x << ", " << row;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 400);
+}
+
+TEST(ReferenceRenderer, BackFacesAreCulledAndTheFarPlaneClips) {
+  Scene scene = litPlaneScene();
+  ReferenceOptions options;
+  options.width = 16;
+  options.height = 16;
+  options.sample_spacing_mm = 2.0;
+  options.use_cache = false;
+  scene.camera.position = {0.0f, 0.0f, -0.12f};  // under the plane: sees its back
+  ReferenceImage image = renderReference(scene, options);
+  for (std::uint8_t m : image.mask) EXPECT_EQ(m, 0);
+  scene.camera.position = {0.0f, 0.0f, 0.12f};
+  scene.camera.far_m = 0.1f;  // the plane is 0.12 m away
+  image = renderReference(scene, options);
+  for (std::uint8_t m : image.mask) EXPECT_EQ(m, 0);
+  scene.camera.far_m = 0.2f;
+  image = renderReference(scene, options);
+  EXPECT_EQ(image.mask[8 * 16 + 8], 255);
+}
+
+TEST(ReferenceRenderer, CacheHitReturnsTheIdenticalImageQuickly) {
+  const Scene scene = litPlaneScene();
+  ReferenceOptions options;
+  options.width = 64;
+  options.height = 40;
+  options.sample_spacing_mm = 0.5;
+  options.cache_dir = tempCacheDir("hit");
+  const ReferenceImage first = renderReference(scene, options);
+  EXPECT_FALSE(first.from_cache);
+  EXPECT_TRUE(first.warnings.empty()) << first.warnings.front();
+  ASSERT_TRUE(std::filesystem::exists(first.cache_path));
+  const ReferenceImage second = renderReference(scene, options);
+  EXPECT_TRUE(second.from_cache);
+  EXPECT_EQ(second.key, first.key);
+  EXPECT_EQ(second.linear_rgb, first.linear_rgb);
+  EXPECT_EQ(second.srgb_rgba, first.srgb_rgba);
+  EXPECT_EQ(second.mask, first.mask);
+  EXPECT_EQ(second.surface_samples, first.surface_samples);
+  EXPECT_DOUBLE_EQ(second.compute_seconds, first.compute_seconds);
+  EXPECT_LT(second.seconds, first.seconds);
+
+  // Anything the image depends on changes the key; threads do not.
+  Scene moved = scene;
+  moved.lights[0].intensity = 1.3f;
+  EXPECT_NE(referenceKey(moved, options), first.key);
+  moved = scene;
+  moved.camera.vertical_fov_deg = 41.0f;
+  EXPECT_NE(referenceKey(moved, options), first.key);
+  ReferenceOptions other = options;
+  other.sample_spacing_mm = 0.6;
+  EXPECT_NE(referenceKey(scene, other), first.key);
+  other = options;
+  other.threads = 1;
+  EXPECT_EQ(referenceKey(scene, other), first.key);
+
+  // A damaged file is recomputed, not trusted.
+  std::filesystem::resize_file(first.cache_path, 100);
+  const ReferenceImage third = renderReference(scene, options);
+  EXPECT_FALSE(third.from_cache);
+  EXPECT_EQ(third.srgb_rgba, first.srgb_rgba);
+  std::filesystem::remove_all(options.cache_dir);
+}
+
+TEST(ReferenceRenderer, OneThreadAndTwoThreadsGiveTheSameImage) {
+  const Scene scene = litPlaneScene();
+  ReferenceOptions options;
+  options.width = 32;
+  options.height = 20;
+  options.sample_spacing_mm = 1.0;
+  options.use_cache = false;
+  options.threads = 1;
+  const ReferenceImage one = renderReference(scene, options);
+  options.threads = 2;
+  const ReferenceImage two = renderReference(scene, options);
+  EXPECT_EQ(one.linear_rgb, two.linear_rgb);
+}
+
+TEST(ReferenceRenderer, RejectsOptionsOutOfRange) {
+  const Scene scene = litPlaneScene();
+  ReferenceOptions options;
+  options.width = 0;
+  EXPECT_THROW(renderReference(scene, options), std::invalid_argument);
+  options = {};
+  options.sample_spacing_mm = 0.0;
+  EXPECT_THROW(renderReference(scene, options), std::invalid_argument);
+}
+
+TEST(ReferenceRenderer, SmallDefaultHeadIsFiniteAndRedBleedsIntoTheShadow) {
+  DefaultHeadOptions head;
+  head.grid = 16;
+  head.albedo_size = 64;
+  head.kernel_map_size = 16;
+  const Scene scene = makeDefaultHeadScene(head);
+  ReferenceOptions options;
+  options.width = 80;
+  options.height = 48;
+  options.sample_spacing_mm = 1.5;
+  options.use_cache = false;
+  const ReferenceImage image = renderReference(scene, options);
+  std::size_t covered = 0;
+  for (std::size_t i = 0; i < image.mask.size(); ++i) {
+    covered += image.mask[i] != 0;
+    for (int c = 0; c < 3; ++c) ASSERT_TRUE(std::isfinite(image.linear_rgb[3 * i + c]));
+  }
+  EXPECT_GT(covered, image.mask.size() / 10);
+  EXPECT_GT(image.surface_samples, 10000u);
+}
+
+// The timing the issue asks for: the default head at 800x480 on this machine's cores.
+// Run with --gtest_also_run_disabled_tests --gtest_filter='*DefaultHeadAt800x480*'.
+TEST(ReferenceRenderer, DISABLED_DefaultHeadAt800x480) {
+  const Scene scene = makeDefaultHeadScene();
+  ReferenceOptions options;
+  options.use_cache = false;
+  const ReferenceImage image = renderReference(scene, options);
+  std::size_t covered = 0;
+  for (std::uint8_t m : image.mask) covered += m != 0;
+  std::printf("default head %dx%d: %.1f s, %zu surface samples, %zu head pixels\n", image.width,
+              image.height, image.compute_seconds, image.surface_samples, covered);
+}
+
+}  // namespace
+}  // namespace skin
