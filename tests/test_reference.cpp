@@ -300,7 +300,7 @@ TEST(ReferenceRenderer, RejectsOptionsOutOfRange) {
   EXPECT_THROW(renderReference(scene, options), std::invalid_argument);
 }
 
-TEST(ReferenceRenderer, SmallDefaultHeadIsFiniteAndRedBleedsIntoTheShadow) {
+TEST(ReferenceRenderer, SmallDefaultHeadIsFiniteAndRedDiffusesFurthest) {
   DefaultHeadOptions head;
   head.grid = 16;
   head.albedo_size = 64;
@@ -309,16 +309,62 @@ TEST(ReferenceRenderer, SmallDefaultHeadIsFiniteAndRedBleedsIntoTheShadow) {
   ReferenceOptions options;
   options.width = 80;
   options.height = 48;
-  options.sample_spacing_mm = 1.5;
+  options.sample_spacing_mm = 1.0;
   options.use_cache = false;
   const ReferenceImage image = renderReference(scene, options);
+  options.delta_variance_mm2 = 10.0;  // every Gaussian a delta: no diffusion at all
+  const ReferenceImage direct = renderReference(scene, options);
+  EXPECT_EQ(direct.surface_samples, 0u);
   std::size_t covered = 0;
+  glm::dvec3 change(0.0);
   for (std::size_t i = 0; i < image.mask.size(); ++i) {
     covered += image.mask[i] != 0;
-    for (int c = 0; c < 3; ++c) ASSERT_TRUE(std::isfinite(image.linear_rgb[3 * i + c]));
+    for (int c = 0; c < 3; ++c) {
+      ASSERT_TRUE(std::isfinite(image.linear_rgb[3 * i + c]));
+      change[c] += std::abs(image.linear_rgb[3 * i + c] - direct.linear_rgb[3 * i + c]);
+    }
   }
   EXPECT_GT(covered, image.mask.size() / 10);
   EXPECT_GT(image.surface_samples, 10000u);
+  // Red keeps 0.55 of its weight in Gaussians wider than 1 mm, blue none: red moves most.
+  EXPECT_GT(change.r, 3.0 * change.b);
+  EXPECT_GT(change.r, 0.0);
+}
+
+TEST(ReferenceRenderer, MinifiedCheckerboardAveragesInLinearSpaceLikeAMipmap) {
+  // A one-texel black/white checkerboard seen from afar: the sampler's mip levels average it
+  // to linear 0.5 (sRGB 188), not to the sRGB midpoint 128 (linear 0.22).
+  Scene scene = litPlaneScene();
+  Image checker;
+  checker.width = checker.height = 256;
+  checker.channels = 3;
+  for (int y = 0; y < 256; ++y) {
+    for (int x = 0; x < 256; ++x) {
+      const std::uint8_t v = (x + y) % 2 ? 255 : 0;
+      checker.pixels.insert(checker.pixels.end(), {v, v, v});
+    }
+  }
+  SceneObject& plane = scene.objects[0];
+  plane.material.base_color = checker;
+  plane.material.base_color_factor = glm::vec4(1.0f);
+  plane.material.specular_intensity = 0.0f;
+  scene.lights[0].direction = {0.0f, 0.0f, 1.0f};
+  scene.lights[0].color = glm::vec3(1.0f);
+  scene.lights[0].intensity = 1.0f;
+  scene.camera.position = {0.0f, 0.0f, 1.0f};  // the 80 mm plane spans ~12 of 24 pixels
+  scene.camera.vertical_fov_deg = 10.0f;
+  ReferenceOptions options;
+  options.width = options.height = 24;
+  options.sample_spacing_mm = 2.0;
+  options.use_cache = false;
+  const ReferenceImage image = renderReference(scene, options);
+  for (int row = 9; row < 15; ++row) {
+    for (int x = 9; x < 15; ++x) {
+      const std::size_t i = static_cast<std::size_t>(row) * 24 + x;
+      ASSERT_EQ(image.mask[i], 255);
+      EXPECT_NEAR(image.linear_rgb[3 * i], 0.5, 1e-9) << x << ", " << row;
+    }
+  }
 }
 
 // The timing the issue asks for: the default head at 800x480 on this machine's cores.

@@ -20,7 +20,7 @@ namespace {
 namespace rs = reference_shading;
 
 // Bump when the algorithm changes what it computes, so old cache files stop matching.
-constexpr std::uint32_t kReferenceAlgorithmVersion = 1;
+constexpr std::uint32_t kReferenceAlgorithmVersion = 2;
 
 // Runs body(i) for i in [0, count) on `threads` threads, handing out chunks of `chunk`.
 template <typename Body>
@@ -40,47 +40,102 @@ void parallelFor(std::size_t count, int threads, std::size_t chunk, const Body& 
   for (std::thread& t : pool) t.join();
 }
 
-// An 8-bit image decoded once to linear values, sampled bilinearly with GL_REPEAT wrapping at
-// texel centres, the way the GPU's sampler addresses it (v = 0 is image row 0).
+// An 8-bit image decoded once to linear values with its mip chain, sampled the way the GPU's
+// GL_LINEAR_MIPMAP_LINEAR sampler with GL_REPEAT does: the level from the screen-space uv
+// derivatives (GLES 3.0 §3.8.10, ρ = the larger of the two axes' texel-space lengths), bilinear
+// at texel centres in the two nearest levels, blended. Levels are 2x2 box averages in linear
+// space, as Mesa's glGenerateMipmap does for sRGB textures. v = 0 is image row 0.
 class LinearTexture {
  public:
   LinearTexture() = default;
-  LinearTexture(const Image& image, bool srgb) : width_(image.width), height_(image.height) {
-    texels_.resize(static_cast<std::size_t>(width_) * height_);
+  LinearTexture(const Image& image, bool srgb) {
+    Level base{image.width, image.height, {}};
+    base.texels.resize(static_cast<std::size_t>(base.width) * base.height);
     double decode[256];
     for (int i = 0; i < 256; ++i) decode[i] = srgb ? rs::srgbDecode(i / 255.0) : i / 255.0;
-    for (int y = 0; y < height_; ++y) {
-      for (int x = 0; x < width_; ++x) {
+    for (int y = 0; y < base.height; ++y) {
+      for (int x = 0; x < base.width; ++x) {
         glm::dvec3 c;
         for (int k = 0; k < 3; ++k) {
           // One- and two-channel images are grey, as the GPU upload expands them.
           c[k] = decode[image.at(x, y, image.channels >= 3 ? k : 0)];
         }
-        texels_[static_cast<std::size_t>(y) * width_ + x] = c;
+        base.texels[static_cast<std::size_t>(y) * base.width + x] = c;
       }
     }
+    levels_.push_back(std::move(base));
+    while (levels_.back().width > 1 || levels_.back().height > 1) {
+      const Level& up = levels_.back();
+      Level down{std::max(1, up.width / 2), std::max(1, up.height / 2), {}};
+      down.texels.resize(static_cast<std::size_t>(down.width) * down.height);
+      for (int y = 0; y < down.height; ++y) {
+        for (int x = 0; x < down.width; ++x) {
+          const int x0 = std::min(2 * x, up.width - 1), x1 = std::min(2 * x + 1, up.width - 1);
+          const int y0 = std::min(2 * y, up.height - 1), y1 = std::min(2 * y + 1, up.height - 1);
+          down.texels[static_cast<std::size_t>(y) * down.width + x] =
+              0.25 * (up.at(x0, y0) + up.at(x1, y0) + up.at(x0, y1) + up.at(x1, y1));
+        }
+      }
+      levels_.push_back(std::move(down));
+    }
   }
-  bool empty() const { return texels_.empty(); }
-  glm::dvec3 sample(const glm::dvec2& uv) const {
-    const double fx = uv.x * width_ - 0.5;
-    const double fy = uv.y * height_ - 0.5;
+  bool empty() const { return levels_.empty(); }
+  // `duv_dx`, `duv_dy`: how uv changes from one pixel to the next along x and y.
+  glm::dvec3 sample(const glm::dvec2& uv, const glm::dvec2& duv_dx,
+                    const glm::dvec2& duv_dy) const {
+    const glm::dvec2 size(levels_[0].width, levels_[0].height);
+    const double rho = std::max(glm::length(duv_dx * size), glm::length(duv_dy * size));
+    const double lambda = std::log2(rho);
+    const double max_level = static_cast<double>(levels_.size() - 1);
+    // Magnification, or derivatives that are not finite: the base level, bilinear.
+    if (!(lambda > 0.0)) return bilinear(levels_[0], uv);
+    const double level = std::isfinite(lambda) ? std::min(lambda, max_level) : max_level;
+    const auto lo = static_cast<std::size_t>(std::floor(level));
+    const std::size_t hi = std::min(lo + 1, levels_.size() - 1);
+    return glm::mix(bilinear(levels_[lo], uv), bilinear(levels_[hi], uv),
+                    level - std::floor(level));
+  }
+
+ private:
+  struct Level {
+    int width = 0;
+    int height = 0;
+    std::vector<glm::dvec3> texels;
+    const glm::dvec3& at(int x, int y) const {
+      return texels[static_cast<std::size_t>(y) * width + x];
+    }
+  };
+  static glm::dvec3 bilinear(const Level& l, const glm::dvec2& uv) {
+    const double fx = uv.x * l.width - 0.5;
+    const double fy = uv.y * l.height - 0.5;
     const double x0 = std::floor(fx), y0 = std::floor(fy);
     const double ax = fx - x0, ay = fy - y0;
     const auto wrap = [](double i, int n) {
       const double m = std::fmod(i, static_cast<double>(n));
-      return static_cast<int>(m < 0 ? m + n : m);
+      return static_cast<int>(m < 0 ? m + n : m) % n;
     };
-    const int xa = wrap(x0, width_), xb = wrap(x0 + 1, width_);
-    const int ya = wrap(y0, height_), yb = wrap(y0 + 1, height_);
-    const auto at = [&](int x, int y) { return texels_[static_cast<std::size_t>(y) * width_ + x]; };
-    return glm::mix(glm::mix(at(xa, ya), at(xb, ya), ax), glm::mix(at(xa, yb), at(xb, yb), ax), ay);
+    const int xa = wrap(x0, l.width), xb = wrap(x0 + 1, l.width);
+    const int ya = wrap(y0, l.height), yb = wrap(y0 + 1, l.height);
+    return glm::mix(glm::mix(l.at(xa, ya), l.at(xb, ya), ax),
+                    glm::mix(l.at(xa, yb), l.at(xb, yb), ax), ay);
   }
-
- private:
-  int width_ = 0;
-  int height_ = 0;
-  std::vector<glm::dvec3> texels_;
+  std::vector<Level> levels_;
 };
+
+// Where a ray crosses the plane of `hit`'s triangle, as barycentrics (u, v) of that plane
+// (outside the triangle too): the ray differential that gives the GPU's uv derivatives.
+std::optional<glm::dvec2> planeBarycentrics(const BvhTriangle& tri, const Ray& ray) {
+  const glm::dvec3 e1 = tri.b - tri.a, e2 = tri.c - tri.a;
+  const glm::dvec3 n = glm::cross(e1, e2);
+  const double denom = glm::dot(ray.direction, n);
+  const double nn = glm::dot(n, n);
+  if (!(std::abs(denom) > 1e-300) || !(nn > 0.0)) return std::nullopt;
+  const double t = glm::dot(tri.a - ray.origin, n) / denom;
+  const glm::dvec3 q = ray.origin + t * ray.direction - tri.a;
+  const glm::dvec2 uv(glm::dot(glm::cross(q, e2), n) / nn, glm::dot(glm::cross(e1, q), n) / nn);
+  if (!std::isfinite(uv.x) || !std::isfinite(uv.y)) return std::nullopt;
+  return uv;
+}
 
 struct ObjectShading {
   glm::dvec3 base_color{1.0};
@@ -238,12 +293,9 @@ ReferenceImage renderReference(const Scene& scene, const ReferenceOptions& optio
                        static_cast<double>(width) / height, static_cast<double>(camera.near_m),
                        static_cast<double>(camera.far_m));
   const glm::dmat4 clip_to_world = glm::inverse(projection * view);
-  std::vector<std::optional<SurfaceHit>> hits(pixels);
-  parallelFor(pixels, threads, 256, [&](std::size_t i) {
-    const int x = static_cast<int>(i % static_cast<std::size_t>(width));
-    const int row = static_cast<int>(i / static_cast<std::size_t>(width));
-    const double ndc_x = (x + 0.5) / width * 2.0 - 1.0;
-    const double ndc_y = 1.0 - (row + 0.5) / height * 2.0;  // row 0 is the top
+  const auto pixelRay = [&](double x, double row) {
+    const double ndc_x = x / width * 2.0 - 1.0;
+    const double ndc_y = 1.0 - row / height * 2.0;  // row 0 is the top
     const glm::dvec4 n = clip_to_world * glm::dvec4(ndc_x, ndc_y, -1.0, 1.0);
     const glm::dvec4 f = clip_to_world * glm::dvec4(ndc_x, ndc_y, 1.0, 1.0);
     Ray ray;
@@ -251,7 +303,13 @@ ReferenceImage renderReference(const Scene& scene, const ReferenceOptions& optio
     ray.direction = glm::dvec3(f) / f.w - ray.origin;
     ray.t_min = 0.0;
     ray.t_max = 1.0;
-    hits[i] = traced.trace(ray, true);
+    return ray;
+  };
+  std::vector<std::optional<SurfaceHit>> hits(pixels);
+  parallelFor(pixels, threads, 256, [&](std::size_t i) {
+    const double x = static_cast<double>(i % static_cast<std::size_t>(width)) + 0.5;
+    const double row = static_cast<double>(i / static_cast<std::size_t>(width)) + 0.5;
+    hits[i] = traced.trace(pixelRay(x, row), true);
   });
 
   // 2. Surface samples on every skin triangle, each with its irradiance.
@@ -315,9 +373,25 @@ ReferenceImage renderReference(const Scene& scene, const ReferenceOptions& optio
       const glm::dvec2 uv = traced.uv0(hit);
       glm::dvec3 albedo = s.base_color;
       double rho_s = s.specular_intensity;
-      if (isFinitePoint(uv)) {
-        if (!s.albedo.empty()) albedo *= s.albedo.sample(uv);
-        if (!s.specular.empty()) rho_s *= s.specular.sample(uv).r;
+      if (isFinitePoint(uv) && (!s.albedo.empty() || !s.specular.empty())) {
+        // uv one pixel to the right and one down, on the plane of the hit triangle.
+        const double x = static_cast<double>(i % static_cast<std::size_t>(width)) + 0.5;
+        const double row = static_cast<double>(i / static_cast<std::size_t>(width)) + 0.5;
+        const BvhTriangle tri = traced.worldTriangle(hit.object, hit.triangle);
+        glm::dvec2 duv_dx(1e9), duv_dy(1e9);  // no differential: the coarsest level
+        SurfaceHit moved = hit;
+        if (const auto b = planeBarycentrics(tri, pixelRay(x + 1.0, row))) {
+          moved.u = b->x;
+          moved.v = b->y;
+          duv_dx = traced.uv0(moved) - uv;
+        }
+        if (const auto b = planeBarycentrics(tri, pixelRay(x, row + 1.0))) {
+          moved.u = b->x;
+          moved.v = b->y;
+          duv_dy = traced.uv0(moved) - uv;
+        }
+        if (!s.albedo.empty()) albedo *= s.albedo.sample(uv, duv_dx, duv_dy);
+        if (!s.specular.empty()) rho_s *= s.specular.sample(uv, duv_dx, duv_dy).r;
       }
       const SurfaceIrradiance e = traced.irradiance(hit, n);
       const glm::dvec3 diffused =

@@ -2,14 +2,14 @@
 // Irradiance per surface point with ray-cast shadows, diffused over the surface with the
 // six-Gaussian skin profile (see surface_diffusion.hpp), then the final pass's camera, albedo,
 // specular, tone map and sRGB encoding, so it compares with the GPU image pixel for pixel and
-// the difference measures only the diffusion model.
+// the difference measures only the diffusion model. Textures are sampled trilinearly from a mip
+// chain with the level from ray differentials, as the GPU's sampler does.
 //
 // Where it deliberately differs from the GPU:
 // - shadows are exact visibility by ray casting, for every light that casts shadows (the GPU
 //   shadows only the first caster, with a shadow map, and only the first 4 lights);
 // - the specular term of a shadowed light uses the ray-cast visibility at the pixel (the GPU
 //   recovers it from the blurred light map);
-// - albedo and specular maps are sampled bilinearly (the GPU uses trilinear mipmaps);
 // - only skin objects are diffused; other objects (hair, eyes) get their own irradiance;
 // - normal maps and kernel-size maps are ignored: the truth uses the mesh's normals and one
 //   profile everywhere.
