@@ -26,6 +26,17 @@ uniform int u_dilate_texels;
 
 out vec4 o_light;
 
+// Some drivers (llvmpipe among them) truncate when storing to a half-float target, so a value
+// a rounding error below an fp16 number loses a whole fp16 step per pass and a constant light
+// map darkens over many passes. Rounding to the nearest fp16 here makes the store exact.
+vec4 storable(vec4 v) {
+#ifdef LIGHT_MAP_HALF_FLOAT
+  return vec4(unpackHalf2x16(packHalf2x16(v.rg)), unpackHalf2x16(packHalf2x16(v.ba)));
+#else
+  return v;
+#endif
+}
+
 vec4 dilated(ivec2 texel) {
   ivec2 size = textureSize(u_source, 0);
   for (int r = 1; r <= 16; ++r) {
@@ -48,7 +59,7 @@ void main() {
   ivec2 texel = ivec2(gl_FragCoord.xy);
   vec4 centre = texelFetch(u_source, texel, 0);
   if (centre.a < 0.5) {
-    o_light = u_dilate ? dilated(texel) : centre;
+    o_light = u_dilate ? storable(dilated(texel)) : centre;
     return;
   }
   vec4 stretch = texelFetch(u_stretch, texel, 0);
@@ -72,5 +83,5 @@ void main() {
     sum += u_tap_weights[i] * s.rgb;
     weight += u_tap_weights[i] * s.a;
   }
-  o_light = vec4(sum / max(weight, vec3(1e-6)), 1.0);
+  o_light = storable(vec4(sum / max(weight, vec3(1e-6)), 1.0));
 }

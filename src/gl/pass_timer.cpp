@@ -2,6 +2,8 @@
 
 #include <chrono>
 
+#include "gl/texture.hpp"
+
 namespace skin {
 
 double nowMs() {
@@ -14,6 +16,21 @@ PassTimer::PassTimer(const GlCapabilities& caps)
   if (check_disjoint_) {
     GLint disjoint = 0;
     glGetIntegerv(GL_GPU_DISJOINT_EXT, &disjoint);  // clears the flag before the first frame
+  }
+  if (gpu_) {
+    // llvmpipe answers the first time-elapsed query that has any work in it with the time
+    // since the context began, whatever the query brackets. Spend that answer on a clear of a
+    // 1x1 target that nobody reads.
+    RenderTarget scratch(1, 1, formats::kRgba8, DepthAttachment::kNone, "timer warm-up");
+    QueryName warm_up = genQuery();
+    glBeginQuery(GL_TIME_ELAPSED_EXT, warm_up.get());
+    scratch.bindForDrawing();
+    glClear(GL_COLOR_BUFFER_BIT);
+    glEndQuery(GL_TIME_ELAPSED_EXT);
+    GLuint64 ignored = 0;
+    glGetQueryObjectui64vEXT(warm_up.get(), GL_QUERY_RESULT, &ignored);
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    pool_.push_back(std::move(warm_up));
   }
 }
 

@@ -112,9 +112,32 @@ std::vector<float> RenderTarget::readRgbaFloat() const {
   return values;
 }
 
+void RenderTarget::uploadRgbaFloat(const std::vector<float>& rgba) const {
+  if (rgba.size() != static_cast<std::size_t>(width()) * height() * 4) {
+    throw GlError(label_ + ": upload of " + std::to_string(rgba.size()) + " floats into a " +
+                  std::to_string(width()) + "x" + std::to_string(height()) + " RGBA target");
+  }
+  glBindTexture(GL_TEXTURE_2D, color_.name());
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  if (color_.format().type == GL_UNSIGNED_BYTE) {
+    std::vector<std::uint8_t> bytes(rgba.size());
+    for (std::size_t i = 0; i < rgba.size(); ++i) {
+      const float v = rgba[i] < 0.0f ? 0.0f : (rgba[i] > 1.0f ? 1.0f : rgba[i]);
+      bytes[i] = static_cast<std::uint8_t>(v * 255.0f + 0.5f);
+    }
+    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, width(), height(), GL_RGBA, GL_UNSIGNED_BYTE,
+                    bytes.data());
+  } else {
+    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, width(), height(), GL_RGBA, GL_FLOAT, rgba.data());
+  }
+  checkGl("glTexSubImage2D(" + label_ + ")");
+}
+
 DepthTarget::DepthTarget(int size, const std::string& label)
     : depth_(size, size, formats::kDepth24, nullptr, {GL_LINEAR, GL_LINEAR, GL_CLAMP_TO_EDGE},
              label),
+      color_(size, size, formats::kRgba8, nullptr, {GL_LINEAR, GL_LINEAR, GL_CLAMP_TO_EDGE},
+             label + " transmittance"),
       framebuffer_(genFramebuffer()) {
   // Hardware comparison: a sampler2DShadow lookup returns the filtered (PCF) visibility.
   glBindTexture(GL_TEXTURE_2D, depth_.name());
@@ -122,9 +145,7 @@ DepthTarget::DepthTarget(int size, const std::string& label)
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
   glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_.get());
   glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, depth_.name(), 0);
-  const GLenum none = GL_NONE;
-  glDrawBuffers(1, &none);
-  glReadBuffer(GL_NONE);
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, color_.name(), 0);
   requireComplete(label + ", " + formats::kDepth24.name);
 }
 

@@ -77,6 +77,9 @@ class RenderTarget {
   // float targets.
   std::vector<float> readRgbaFloat() const;
   std::vector<std::uint8_t> readRgba8() const;
+  // Replaces the contents with linear RGBA floats, row 0 = GL's bottom row (tests and
+  // reused light maps).
+  void uploadRgbaFloat(const std::vector<float>& rgba) const;
 
  private:
   Texture2D color_;
@@ -85,19 +88,24 @@ class RenderTarget {
   std::string label_;
 };
 
-// A depth texture with a framebuffer, sampled with hardware depth comparison (PCF).
+// A depth texture with a framebuffer, sampled with hardware depth comparison (PCF), plus an
+// RGBA8 colour attachment that holds the coloured transmittance of translucent casters (hair)
+// and stays white where only opaque casters are. (The colour attachment also keeps llvmpipe's
+// time-elapsed queries honest: on a depth-only framebuffer they report time since start-up.)
 class DepthTarget {
  public:
   DepthTarget() = default;
   DepthTarget(int size, const std::string& label);
   void bindForDrawing() const;
   const Texture2D& texture() const { return depth_; }
+  const Texture2D& transmittance() const { return color_; }
   int size() const { return depth_.width(); }
-  std::size_t bytes() const { return depth_.bytes(); }
+  std::size_t bytes() const { return depth_.bytes() + color_.bytes(); }
   explicit operator bool() const { return static_cast<bool>(framebuffer_); }
 
  private:
   Texture2D depth_;
+  Texture2D color_;
   FramebufferName framebuffer_;
 };
 

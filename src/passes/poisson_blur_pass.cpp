@@ -4,8 +4,11 @@
 
 namespace skin {
 
-PoissonBlurPass::PoissonBlurPass()
-    : program_("fullscreen.vert", "poisson_blur.frag"), empty_vertex_array_(genVertexArray()) {}
+PoissonBlurPass::PoissonBlurPass(bool half_float_target)
+    : program_("fullscreen.vert", "poisson_blur.frag",
+               half_float_target ? std::vector<std::string>{"LIGHT_MAP_HALF_FLOAT 1"}
+                                 : std::vector<std::string>{}),
+      empty_vertex_array_(genVertexArray()) {}
 
 void PoissonBlurPass::run(const RenderTarget& source, const RenderTarget& target,
                           const BlurPassKernel& kernel, const BlurInputs& inputs,

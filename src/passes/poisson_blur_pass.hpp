@@ -18,7 +18,8 @@ class PoissonBlurPass {
  public:
   static constexpr int kMaxTaps = 33;  // centre + 32, as in poisson_blur.frag
 
-  PoissonBlurPass();
+  // `half_float_target`: the light maps are RGBA16F (the shader then rounds before storing).
+  explicit PoissonBlurPass(bool half_float_target);
   // Reads `source`, writes `target` (same size). `dilate_texels` > 0 dilates charts by that
   // many texels (the first pass).
   void run(const RenderTarget& source, const RenderTarget& target, const BlurPassKernel& kernel,

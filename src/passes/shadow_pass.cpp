@@ -29,7 +29,13 @@ void ShadowPass::run(const DepthTarget& target, const std::vector<MeshDraw>& cas
   glDepthMask(GL_TRUE);
   glDisable(GL_CULL_FACE);  // both faces: thin parts (ears) must cast from either side
   glClearDepthf(1.0f);
+  glClearColor(1.0f, 1.0f, 1.0f, 1.0f);  // transmittance 1: nothing translucent in the way
+  glDisable(GL_BLEND);
+  glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
   glClear(GL_DEPTH_BUFFER_BIT);
+  glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  glClear(GL_COLOR_BUFFER_BIT);
+  glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);  // opaque casters write depth only
   // Slope-scaled bias against acne on surfaces at grazing angles to the light; the lookup
   // also offsets along the normal (see texture_space.vert).
   glEnable(GL_POLYGON_OFFSET_FILL);
@@ -40,6 +46,7 @@ void ShadowPass::run(const DepthTarget& target, const std::vector<MeshDraw>& cas
     draw.mesh->draw();
   }
   glDisable(GL_POLYGON_OFFSET_FILL);
+  glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
   checkGl("shadow pass");
 }
 

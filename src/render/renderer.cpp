@@ -142,7 +142,7 @@ Renderer::Renderer(const GlCapabilities& caps, const Scene& scene, const RenderS
                                    "light map " + std::to_string(i));
     }
     if (plan_.count(PassKind::kBlur) > 0) {
-      blur_pass_ = std::make_unique<PoissonBlurPass>();
+      blur_pass_ = std::make_unique<PoissonBlurPass>(light_map_format_ == &formats::kRgba16f);
       kernels_ =
           fitBlurKernels(settings.blur_passes, settings.poisson_taps, settings.blur_radius_scale);
       stretch_map_ = RenderTarget(size, size, formats::kRgba8, DepthAttachment::kNone,

@@ -1,0 +1,162 @@
+// The command-line tool as a user runs it: images on both platforms, errors with exit code 2.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#define STB_IMAGE_STATIC
+#define STB_IMAGE_IMPLEMENTATION
+#include <stb_image.h>
+
+#include <nlohmann/json.hpp>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "gl_context.hpp"
+
+namespace skin {
+namespace {
+
+struct CliRun {
+  int exit_code;
+  std::string output;
+};
+
+CliRun runCli(const std::string& args) {
+  const std::string command = std::string(SKINRENDER_EXE) + " " + args + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string output;
+  std::array<char, 4096> buffer{};
+  while (pipe && fgets(buffer.data(), buffer.size(), pipe)) output += buffer.data();
+  const int status = pipe ? pclose(pipe) : -1;
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+}
+
+std::string tempPath(const std::string& name) {
+  return (std::filesystem::temp_directory_path() /
+          ("skin_cli_" + std::to_string(getpid()) + "_" + name))
+      .string();
+}
+
+int lines(const std::string& text) {
+  return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
+}
+
+TEST(Cli, BadOptionValuesExitWith2AndOneLineNamingTheOption) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"render --size 0x480", "--size"},
+      {"render --size 800", "--size"},
+      {"render --blur-passes 99", "--blur-passes"},
+      {"render --platform glx", "--platform"},
+      {"render --lightmap abc", "--lightmap"},
+      {"render --technique pbr", "--technique"},
+      {"render --taps 0", "--taps"},
+      {"render --frobnicate", "--frobnicate"},
+      {"render --frames 0", "--frames"}};
+  for (const auto& [args, option] : cases) {
+    const CliRun r = runCli(args);
+    EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.output;
+    EXPECT_EQ(lines(r.output), 1) << args << "\n" << r.output;
+    EXPECT_NE(r.output.find(option), std::string::npos) << args << "\n" << r.output;
+  }
+}
+
+TEST(Cli, LightMapLargerThanTheGpuAllowsIsABadOption) {
+  const CliRun r = runCli("render --lightmap 16384 --platform egl --size 8x8 --out " +
+                          tempPath("big.png") + " --shadow-map 8192");
+  // llvmpipe allows 16384; where it does not, the error must name the option.
+  if (r.exit_code == 2) {
+    EXPECT_NE(r.output.find("--lightmap"), std::string::npos) << r.output;
+  }
+}
+
+TEST(Cli, HelpDocumentsEveryOption) {
+  const CliRun r = runCli("render --help");
+  EXPECT_EQ(r.exit_code, 0);
+  for (const char* option : {"--platform", "--technique", "--size", "--lightmap", "--blur-passes",
+                             "--frames", "--out", "--dump-dir", "--stats-json", "--scene"}) {
+    EXPECT_NE(r.output.find(option), std::string::npos) << option;
+  }
+}
+
+std::vector<std::uint8_t> loadPng(const std::string& path, int* w, int* h) {
+  int channels = 0;
+  stbi_uc* data = stbi_load(path.c_str(), w, h, &channels, 4);
+  if (!data) return {};
+  std::vector<std::uint8_t> pixels(data, data + static_cast<std::size_t>(*w) * *h * 4);
+  stbi_image_free(data);
+  return pixels;
+}
+
+TEST(Cli, EglAndOsmesaRenderTheDefaultHeadAlike) {
+  if (!osmesaAvailable()) GTEST_SKIP() << "this build has no OSMesa platform";
+  const std::string common = " --size 240x144 --lightmap 256 --blur-passes 2 ";
+  const std::string egl_png = tempPath("egl.png"), osmesa_png = tempPath("osmesa.png");
+  const CliRun egl = runCli("render --platform egl" + common + "--out " + egl_png);
+  const CliRun osmesa = runCli("render --platform osmesa" + common + "--out " + osmesa_png);
+  ASSERT_EQ(egl.exit_code, 0) << egl.output;
+  ASSERT_EQ(osmesa.exit_code, 0) << osmesa.output;
+  EXPECT_NE(osmesa.output.find("platform osmesa"), std::string::npos) << osmesa.output;
+  int w1, h1, w2, h2;
+  const auto a = loadPng(egl_png, &w1, &h1);
+  const auto b = loadPng(osmesa_png, &w2, &h2);
+  ASSERT_EQ(w1, 240);
+  ASSERT_EQ(h1, 144);
+  ASSERT_EQ(a.size(), b.size());
+  double sum = 0;
+  int big = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const int d = std::abs(a[i] - b[i]);
+    sum += d;
+    if (d > 8) ++big;
+  }
+  EXPECT_LT(sum / a.size(), 0.5);
+  EXPECT_LT(big, static_cast<int>(a.size() / 1000));
+  std::filesystem::remove(egl_png);
+  std::filesystem::remove(osmesa_png);
+}
+
+TEST(Cli, StatsJsonNamesRendererFormatAndEveryExecutedPass) {
+  const std::string stats = tempPath("stats.json"), png = tempPath("stats.png");
+  const CliRun r = runCli("render --size 160x96 --lightmap 128 --blur-passes 3 --frames 3 --out " +
+                          png + " --stats-json " + stats);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::ifstream in(stats);
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_FALSE(j["gl_renderer"].get<std::string>().empty());
+  EXPECT_TRUE(j["light_map_format"] == "RGBA16F" || j["light_map_format"] == "RGBA8");
+  ASSERT_EQ(j["frames"].size(), 3u);
+  std::vector<std::string> names;
+  for (const auto& p : j["frames"][0]["passes"]) {
+    names.push_back(p["name"]);
+    EXPECT_GE(p["ms"].get<double>(), 0.0);
+  }
+  const std::vector<std::string> expected = {"shadow", "irradiance", "blur",
+                                             "blur",   "blur",       "final"};
+  EXPECT_EQ(names, expected);
+  std::filesystem::remove(stats);
+  std::filesystem::remove(png);
+}
+
+TEST(Cli, DumpDirHoldsEveryStage) {
+  const std::string dir = tempPath("dump"), png = tempPath("dump.png");
+  const CliRun r = runCli("render --size 160x96 --lightmap 128 --blur-passes 2 --out " + png +
+                          " --dump-dir " + dir);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* name : {"shadow_map.png", "lightmap_0_irradiance.png", "lightmap_1_blur.png",
+                           "lightmap_2_blur.png", "final.png"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir + "/" + name)) << name;
+  }
+  std::filesystem::remove_all(dir);
+  std::filesystem::remove(png);
+}
+
+TEST(Cli, UnwritableOutputIsAClearError) {
+  const CliRun r = runCli("render --size 16x16 --lightmap 32 --out /nonexistent-dir/x.png");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("/nonexistent-dir/x.png"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace skin

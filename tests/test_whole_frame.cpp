@@ -1,0 +1,148 @@
+// Whole frames of the default head: finite, shadowed where the nose and ears block the key
+// light, softened by the blur, and holding no more GL objects after a frame than before.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "gl/objects.hpp"
+#include "gl_test_env.hpp"
+#include "render/renderer.hpp"
+#include "scene/default_head.hpp"
+#include "test_scenes.hpp"
+
+namespace skin {
+namespace {
+
+constexpr int kLightMap = 256;
+
+RenderSettings smallSettings(int blur_passes) {
+  RenderSettings s;
+  s.width = 200;
+  s.height = 120;
+  s.light_map_size = kLightMap;
+  s.blur_passes = blur_passes;
+  s.shadow_map_size = 1024;
+  return s;
+}
+
+class WholeFrameTest : public test::GlTest {
+ protected:
+  // The key light alone, shadowed or not: where the two light maps differ is its shadow.
+  std::vector<float> keyLightMap(bool shadow, int blur_passes) {
+    Scene scene = makeDefaultHeadScene({32, 128, 64});
+    DirectionalLight key = scene.lights[0];
+    key.casts_shadow = shadow;
+    scene.lights = {key};
+    Renderer renderer(caps(), scene, smallSettings(blur_passes));
+    renderer.renderFrame();
+    return renderer.lightMapLinear();
+  }
+  // Texels of chart `face` where the shadowed key light is < 30% of the unshadowed one.
+  static int shadowedTexels(const std::vector<float>& shadowed, const std::vector<float>& open,
+                            int face, float min_lit) {
+    const ChartRect chart = defaultHeadChart(face);
+    int count = 0;
+    for (int y = 0; y < kLightMap; ++y) {
+      for (int x = 0; x < kLightMap; ++x) {
+        const glm::vec2 st =
+            (glm::vec2(x + 0.5f, y + 0.5f) / float(kLightMap) - chart.origin) / chart.size;
+        if (st.x < 0 || st.y < 0 || st.x > 1 || st.y > 1) continue;
+        const float lit = test::texel(open, kLightMap, x, y)[1];
+        const float dim = test::texel(shadowed, kLightMap, x, y)[1];
+        if (lit > min_lit && dim < 0.3f * lit) ++count;
+      }
+    }
+    return count;
+  }
+};
+
+TEST_F(WholeFrameTest, DefaultHeadIsFiniteAndFillsTheFrame) {
+  Renderer renderer(caps(), makeDefaultHeadScene(), smallSettings(4));
+  renderer.renderFrame();
+  for (float v : renderer.lightMapLinear()) ASSERT_TRUE(std::isfinite(v));
+  const auto image = renderer.finalImageRgba8();
+  int head = 0;
+  for (std::size_t i = 0; i < image.size(); i += 4) {
+    if (image[i] > 40) ++head;  // the background is sRGB ~0.15*255 = 38 at most
+  }
+  EXPECT_GT(head, 200 * 120 / 8);
+  EXPECT_LT(head, 200 * 120 / 2);
+}
+
+TEST_F(WholeFrameTest, NoseShadowsTheFaceAndEarShadowsTheSideOfTheHead) {
+  const auto shadowed = keyLightMap(true, 0);
+  const auto open = keyLightMap(false, 0);
+  // The key light comes from the upper left front: the nose shades the face chart (+Z, 4);
+  // the left ear shades the scalp just behind it on the side chart (-X, 1), where the light
+  // is already grazing (N.L ~ 0.15), before the ear's own back slope turns away from it.
+  EXPECT_GT(shadowedTexels(shadowed, open, 4, 0.3f), 40);
+  EXPECT_GT(shadowedTexels(shadowed, open, 1, 0.1f), 15);
+  // Away from the nose and ears (the crown, chart +Y) nothing casts.
+  EXPECT_EQ(shadowedTexels(shadowed, open, 2, 0.3f), 0);
+}
+
+TEST_F(WholeFrameTest, BlurSoftensTheShadowEdge) {
+  // Count texels in the penumbra (between 20% and 80% of the lit value) on the face chart.
+  auto penumbra = [&](const std::vector<float>& shadowed, const std::vector<float>& open) {
+    const ChartRect chart = defaultHeadChart(4);
+    int count = 0;
+    for (int y = 0; y < kLightMap; ++y) {
+      for (int x = 0; x < kLightMap; ++x) {
+        const glm::vec2 st =
+            (glm::vec2(x + 0.5f, y + 0.5f) / float(kLightMap) - chart.origin) / chart.size;
+        if (st.x < 0.05f || st.y < 0.05f || st.x > 0.95f || st.y > 0.95f) continue;
+        const float lit = test::texel(open, kLightMap, x, y)[0];
+        const float v = test::texel(shadowed, kLightMap, x, y)[0];
+        if (lit > 0.3f && v > 0.2f * lit && v < 0.8f * lit) ++count;
+      }
+    }
+    return count;
+  };
+  const int hard = penumbra(keyLightMap(true, 0), keyLightMap(false, 0));
+  const int soft = penumbra(keyLightMap(true, 4), keyLightMap(false, 4));
+  EXPECT_GT(soft, hard + hard / 4) << "hard " << hard << " soft " << soft;
+}
+
+TEST_F(WholeFrameTest, FramesHoldNoExtraGlObjects) {
+  const int before = liveGlObjects();
+  {
+    Renderer renderer(caps(), makeDefaultHeadScene({16, 64, 32}), smallSettings(2));
+    renderer.renderFrame();
+    const int after_first = liveGlObjects();
+    for (int i = 0; i < 4; ++i) renderer.renderFrame();
+    EXPECT_EQ(liveGlObjects(), after_first);
+    const std::size_t bytes = renderer.renderTargetBytes();
+    renderer.renderFrame();
+    EXPECT_EQ(renderer.renderTargetBytes(), bytes);
+  }
+  EXPECT_EQ(liveGlObjects(), before);
+}
+
+TEST_F(WholeFrameTest, PlainTechniqueNeedsNoLightMap) {
+  RenderSettings s = smallSettings(4);
+  s.technique = Technique::kPlain;
+  Renderer renderer(caps(), makeDefaultHeadScene({16, 64, 32}), s);
+  const FrameStats stats = renderer.renderFrame();
+  ASSERT_EQ(stats.passes.size(), 2u);
+  EXPECT_EQ(stats.passes[0].pass, "shadow");
+  EXPECT_EQ(stats.passes[1].pass, "final");
+  EXPECT_TRUE(renderer.lightMapLinear().empty());
+}
+
+TEST_F(WholeFrameTest, Rgba8LightMapGivesNearlyTheSameImage) {
+  RenderSettings s = smallSettings(2);
+  Renderer half(caps(), makeDefaultHeadScene({16, 64, 32}), s);
+  s.light_map_format = LightMapFormatPreference::kRgba8;
+  Renderer bytes(caps(), makeDefaultHeadScene({16, 64, 32}), s);
+  EXPECT_STREQ(bytes.lightMapFormat().name, "RGBA8");
+  half.renderFrame();
+  bytes.renderFrame();
+  const auto a = half.finalImageRgba8();
+  const auto b = bytes.finalImageRgba8();
+  double sum = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) sum += std::abs(a[i] - b[i]);
+  EXPECT_LT(sum / a.size(), 1.5);  // mean difference under 1.5 of 255
+}
+
+}  // namespace
+}  // namespace skin
