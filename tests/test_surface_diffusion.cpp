@@ -116,14 +116,14 @@ TEST(SurfaceDiffusion, StepEdgeOnAPlaneBlursIntoTheSumOfErfs) {
   std::vector<DiffusionSample> samples = sampleMesh(plane, 1.0, 0.25);
   for (DiffusionSample& s : samples) s.irradiance = glm::dvec3(s.position_mm.x < 0.0 ? 1.0 : 0.0);
   const SurfaceDiffusion diffusion(samples);
-  for (double x = -8.0; x <= 8.0; x += 0.5) {
-    if (std::abs(x) < 0.75) continue;  // within 3σ of the delta-treated narrow Gaussians
+  for (double x = -8.0; x <= 8.0; x += 0.25) {
+    if (std::abs(x) < 0.3) continue;  // within 3.75σ of the delta-treated narrowest Gaussian
     const glm::dvec3 m =
         diffusion.diffusedIrradiance(glm::dvec3(x, 0.3, 0.0), glm::dvec3(x < 0.0 ? 1.0 : 0.0));
     const glm::dvec3 expected = skinProfileStepResponse(x);
-    EXPECT_NEAR(m.r, expected.r, 0.004) << "x = " << x << " mm";
-    EXPECT_NEAR(m.g, expected.g, 0.004) << "x = " << x << " mm";
-    EXPECT_NEAR(m.b, expected.b, 0.004) << "x = " << x << " mm";
+    EXPECT_NEAR(m.r, expected.r, 0.005) << "x = " << x << " mm";
+    EXPECT_NEAR(m.g, expected.g, 0.005) << "x = " << x << " mm";
+    EXPECT_NEAR(m.b, expected.b, 0.005) << "x = " << x << " mm";
   }
   // Red spreads furthest: at 2 mm into the shadow it keeps visibly more light than blue.
   const glm::dvec3 m = diffusion.diffusedIrradiance({2.0, 0.3, 0.0}, glm::dvec3(0.0));
@@ -132,7 +132,11 @@ TEST(SurfaceDiffusion, StepEdgeOnAPlaneBlursIntoTheSumOfErfs) {
 }
 
 TEST(SurfaceDiffusion, NarrowGaussiansActAsADelta) {
-  const SurfaceDiffusion diffusion({});
+  // By default only the narrowest (v = 0.0064 mm²); with a threshold of 0.05 mm² the two.
+  EXPECT_NEAR(SurfaceDiffusion({}).deltaWeight().r, 0.233, 1e-12);
+  DiffusionOptions options;
+  options.delta_variance_mm2 = 0.05;
+  const SurfaceDiffusion diffusion({}, options);
   EXPECT_NEAR(diffusion.deltaWeight().r, 0.333, 1e-12);
   EXPECT_NEAR(diffusion.deltaWeight().g, 0.791, 1e-12);
   EXPECT_NEAR(diffusion.deltaWeight().b, 0.993, 1e-12);

@@ -28,9 +28,12 @@ namespace skin {
 struct ReferenceOptions {
   int width = 800;
   int height = 480;
-  double sample_spacing_mm = 0.4;    // surface samples for the diffusion gather
+  // Defaults from a convergence study on the default head at 800x480: against 0.12 mm spacing
+  // with every Gaussian gathered to 4σ, they differ by 0.2 RMSE (62 dB PSNR) in 8-bit sRGB;
+  // 0.4 mm with the two narrowest Gaussians as a delta gives 57 dB in 60% of the time.
+  double sample_spacing_mm = 0.3;    // surface samples for the diffusion gather
   double cutoff_sigmas = 3.0;        // each Gaussian's gather radius
-  double delta_variance_mm2 = 0.05;  // Gaussians at most this wide act as a delta
+  double delta_variance_mm2 = 0.01;  // Gaussians at most this wide act as a delta
   int threads = 2;
   std::string cache_dir;  // empty: defaultReferenceCacheDir()
   bool use_cache = true;

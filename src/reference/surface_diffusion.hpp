@@ -5,10 +5,10 @@
 //
 // over surface samples q with irradiance E(q) and area A_q, for the six Gaussians of
 // skinProfileGaussians(). What is approximated, and why it stays a faithful reference:
-// - Gaussians with variance <= delta_variance_mm2 (the two narrowest, σ = 0.08 and 0.22 mm)
-//   are treated as a delta: their weight applies E(p) itself. They are narrower than a pixel of
-//   the default head at 800x480 (~0.6 mm) and than any affordable sample spacing; sampling them
-//   at 0.4 mm would alias, the delta is their exact limit.
+// - Gaussians with variance <= delta_variance_mm2 are treated as a delta: their weight applies
+//   E(p) itself. By default that is only the narrowest (σ = 0.08 mm), far below a pixel of the
+//   default head at 800x480 (~0.6 mm) and below any affordable sample spacing; the delta is its
+//   exact limit, where sampling it at 0.3 mm would alias.
 // - The other Gaussians are gathered over samples within cutoff_sigmas · σ_i (3σ holds 98.9%
 //   of a 2-D Gaussian), from a uniform hash grid with cells as large as the widest cutoff.
 // - Each Gaussian is normalised by the kernel weight actually found. On a flat, densely sampled
@@ -36,7 +36,7 @@ struct DiffusionSample {
 
 struct DiffusionOptions {
   double cutoff_sigmas = 3.0;
-  double delta_variance_mm2 = 0.05;  // Gaussians at most this wide act as a delta
+  double delta_variance_mm2 = 0.01;  // Gaussians at most this wide act as a delta
 };
 
 // Where to put samples on one triangle: each side is cut into k = ceil(sqrt(area) / spacing)
