@@ -114,7 +114,8 @@ target_link_libraries(skin_render PUBLIC skin_scene skin_config skin_platform sk
                                          PkgConfig::STB Threads::Threads)
 target_compile_options(skin_render PRIVATE ${SKIN_WARNINGS})
 
-# Optional parts that live in their own folders.
+# The GPIO quality switch (libgpiod 1.6 backend, or a stub saying it was built without) and the
+# CPU reference renderer live in their own folders.
 if(EXISTS ${CMAKE_SOURCE_DIR}/platform/gpio/CMakeLists.txt)
   add_subdirectory(platform/gpio)
 endif()
@@ -125,10 +126,7 @@ endif()
 # --- The command-line tool ------------------------------------------------------------------
 file(GLOB SKIN_APP_SRC CONFIGURE_DEPENDS src/app/*.cpp)
 add_executable(skinrender ${SKIN_APP_SRC})
-target_link_libraries(skinrender PRIVATE skin_render CLI11::CLI11)
-if(TARGET skin_gpio)
-  target_link_libraries(skinrender PRIVATE skin_gpio)
-endif()
+target_link_libraries(skinrender PRIVATE skin_render CLI11::CLI11 skin_gpio)
 if(TARGET skin_reference)
   target_link_libraries(skinrender PRIVATE skin_reference)
 endif()

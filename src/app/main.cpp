@@ -1,10 +1,41 @@
 // skinrender: real-time texture-space skin rendering on headless GLES 3 (EGL or OSMesa).
 #include <CLI/CLI.hpp>
 
-#include <cstdio>
 #include <iostream>
 
+#include "config/board_catalog.hpp"
+#include "config/board_config.hpp"
+#include "quality_switch.hpp"
 #include "render_command.hpp"
+
+namespace {
+
+int listBoards() {
+  for (const skin::BoardConfig& board : skin::shippedBoards()) {
+    std::cout << board.name << ": " << board.description << "\n";
+    for (const skin::QualityPreset& p : board.presets) {
+      std::cout << "  " << p.name << (p.name == board.default_preset ? " (default)" : "")
+                << ": light map " << p.light_map_size << ", " << p.blur_passes << " blur passes x "
+                << p.poisson_taps << " taps, shadow map " << p.shadow_map_size << ", dilation "
+                << (p.dilation ? "on" : "off") << ", hair shadows "
+                << (p.hair_shadows ? "on" : "off") << "\n";
+    }
+  }
+  return 0;
+}
+
+int gpioCheck(const std::string& board_name) {
+  try {
+    const skin::BoardConfig board = skin::resolveBoardConfig(board_name);
+    std::cout << skin::describeSwitchNow(board) << "\n";
+    return 0;
+  } catch (const skin::ConfigError& e) {
+    std::cerr << "skinrender: " << e.what() << "\n";
+    return 2;
+  }
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -18,6 +49,13 @@ int main(int argc, char** argv) {
       app.add_subcommand("render", "Render a scene to a PNG (default: the built-in head)");
   skin::addRenderOptions(*render, &render_options);
 
+  CLI::App* boards = app.add_subcommand("boards", "List the shipped board configs and presets");
+
+  std::string check_board = "generic-mesa";
+  CLI::App* gpio_check =
+      app.add_subcommand("gpio-check", "Read the board's quality switch now (wiring check)");
+  gpio_check->add_option("--board", check_board, "Board name or file")->default_str("generic-mesa");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -25,11 +63,15 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    // One line, naming the option, and the documented exit code for bad input.
-    std::cerr << "skinrender: " << e.what() << " (see skinrender "
-              << (render->parsed() ? "render " : "") << "--help)\n";
+    // One line naming the option, and the documented exit code for bad input.
+    std::cerr << "skinrender: " << e.what() << " (see skinrender --help-all)\n";
     return 2;
   }
-  if (render->parsed()) return skin::runRender(render_options);
+  if (render->parsed()) {
+    skin::noteExplicitOptions(*render, &render_options);
+    return skin::runRender(render_options);
+  }
+  if (boards->parsed()) return listBoards();
+  if (gpio_check->parsed()) return gpioCheck(check_board);
   return 2;
 }

@@ -9,6 +9,8 @@
 #include <fstream>
 #include <iostream>
 
+#include "config/board_catalog.hpp"
+#include "config/board_config.hpp"
 #include "gl/capabilities.hpp"
 #include "gl/gl.hpp"
 #include "gl/objects.hpp"
@@ -17,6 +19,7 @@
 #include "scene/default_head.hpp"
 #include "scene/gltf_loader.hpp"
 #include "scene/input_error.hpp"
+#include "scripted_line_source.hpp"
 
 namespace skin {
 namespace {
@@ -94,30 +97,30 @@ void addRenderOptions(CLI::App& command, RenderOptions* o) {
           },
           "Output size WIDTHxHEIGHT")
       ->check(CLI::Validator(sizeValidator, "WxH"))
-      ->default_str("800x480");
+      ->default_str("from the board: 800x480 on generic-mesa");
   command
       .add_option("--lightmap", o->settings.light_map_size,
                   "Light-map size in texels per side (up to GL_MAX_TEXTURE_SIZE)")
       ->check(CLI::Range(1, 16384))
-      ->default_str("1024");
+      ->default_str("from the preset");
   command
       .add_option("--lightmap-format", o->settings.light_map_format,
                   "Light-map format: auto (RGBA16F where renderable, else RGBA8), rgba16f, rgba8")
       ->transform(CLI::CheckedTransformer(kFormats, CLI::ignore_case))
-      ->default_str("auto");
+      ->default_str("from the board");
   command.add_option("--blur-passes", o->settings.blur_passes, "Poisson-disc blur passes (0..64)")
       ->check(CLI::Range(0, 64))
-      ->default_str("4");
+      ->default_str("from the preset");
   command
       .add_option("--taps", o->settings.poisson_taps,
                   "Poisson-disc taps per blur pass, the centre not counted (1..32)")
       ->check(CLI::Range(1, 32))
-      ->default_str("12");
+      ->default_str("from the preset");
   command
       .add_option("--shadow-map", o->settings.shadow_map_size,
                   "Shadow-map size in texels (16..8192)")
       ->check(CLI::Range(16, 8192))
-      ->default_str("1024");
+      ->default_str("from the preset");
   command.add_flag("--no-dilation{false}", o->settings.dilation,
                    "Do not dilate charts in the first blur pass (shows seams)");
   command
@@ -134,15 +137,80 @@ void addRenderOptions(CLI::App& command, RenderOptions* o) {
                      "before blur and after each blur pass, stretch map, final image");
   command.add_option("--stats-json", o->stats_json,
                      "Write platform, GL_RENDERER, light-map format and per-frame pass timings");
+  command
+      .add_option("--board", o->board,
+                  "Board config: a shipped board name (see `skinrender boards`) or a JSON file")
+      ->default_str("generic-mesa");
+  command.add_option("--quality", o->quality,
+                     "Quality preset of the board (e.g. low, medium, high); overrides the GPIO "
+                     "quality switch. Default: the switch position, else the board's default");
+  command.add_option("--gpio-script", o->gpio_script,
+                     "Drive the quality switch from a script of timed edges instead of GPIO lines "
+                     "(lines '<time_ms> <line> <0|1>'; frame n is at n*1000/target_fps ms)");
+  command.add_option("--sidecar", o->sidecar,
+                     "Side-car JSON for --scene: mesh roles and external maps (default: "
+                     "<scene>.skin.json next to the file)");
   command.add_flag("-v,--verbose", o->verbose, "Say every platform fallback step tried");
 }
 
+void noteExplicitOptions(const CLI::App& command, RenderOptions* options) {
+  for (const CLI::Option* option : command.get_options()) {
+    if (option->count() > 0) options->explicit_options.insert(option->get_name());
+  }
+}
+
+namespace {
+
+// Command line over preset over board: what the user typed always wins, and the frame plan
+// never sees where a value came from.
+RenderSettings settingsFor(const RenderOptions& options, const BoardConfig& board,
+                           const QualityPreset& preset) {
+  RenderSettings from_board = options.settings;
+  applyBoard(board, &from_board);
+  applyPreset(preset, &from_board);
+  RenderSettings s = options.settings;
+  auto given = [&](const char* name) { return options.explicit_options.count(name) > 0; };
+  if (!given("--size")) {
+    s.width = from_board.width;
+    s.height = from_board.height;
+  }
+  if (!given("--lightmap")) s.light_map_size = from_board.light_map_size;
+  if (!given("--lightmap-format")) s.light_map_format = from_board.light_map_format;
+  if (!given("--blur-passes")) s.blur_passes = from_board.blur_passes;
+  if (!given("--taps")) s.poisson_taps = from_board.poisson_taps;
+  if (!given("--shadow-map")) s.shadow_map_size = from_board.shadow_map_size;
+  if (!given("--no-dilation")) s.dilation = from_board.dilation;
+  s.hair_shadows = from_board.hair_shadows;
+  s.lod_medium_distance_m = from_board.lod_medium_distance_m;
+  s.lod_far_distance_m = from_board.lod_far_distance_m;
+  s.lod_medium_blur_passes = from_board.lod_medium_blur_passes;
+  s.lod_hysteresis = from_board.lod_hysteresis;
+  return s;
+}
+
+PlatformChoice platformFor(const RenderOptions& options, const BoardConfig& board) {
+  if (options.explicit_options.count("--platform")) return options.platform;
+  switch (board.egl_platform) {
+    case EglPlatformPreference::kEgl:
+      return PlatformChoice::kEgl;
+    case EglPlatformPreference::kOsmesa:
+      return PlatformChoice::kOsMesa;
+    case EglPlatformPreference::kAuto:
+      break;
+  }
+  return PlatformChoice::kAuto;
+}
+
+}  // namespace
+
 int runRender(const RenderOptions& options) {
   try {
+    BoardConfig board = resolveBoardConfig(options.board);
+    if (!options.quality.empty()) board.preset(options.quality);  // bad names fail before GL
     std::vector<std::string> attempts;
     std::unique_ptr<GlContext> context;
     try {
-      context = createHeadlessContext(options.platform, &attempts);
+      context = createHeadlessContext(platformFor(options, board), &attempts);
     } catch (const PlatformError& e) {
       for (const auto& line : attempts) std::cerr << "skinrender: tried " << line << "\n";
       std::cerr << "skinrender: " << e.what() << "\n";
@@ -155,7 +223,49 @@ int runRender(const RenderOptions& options) {
     std::cerr << "skinrender: platform " << context->platformName() << " (" << context->detail()
               << "), GL_RENDERER " << caps.renderer << ", " << caps.version << "\n";
 
-    RenderSettings settings = options.settings;
+    GpuLimits limits;
+    limits.max_texture_size = caps.max_texture_size;
+    limits.float_render_targets = caps.half_float_render_targets;
+    limits.renderer = caps.renderer;
+    for (const auto& w : fitBoardToLimits(&board, limits)) {
+      std::cerr << "skinrender: warning: " << w << "\n";
+    }
+
+    // The quality: --quality, else the switch's position, else the board's default.
+    SimulatedClock clock;
+    std::unique_ptr<QualitySwitch> quality_switch;
+    std::string preset_name = board.default_preset;
+    if (!options.quality.empty()) {
+      preset_name = board.preset(options.quality).name;
+      if (board.quality_switch.enabled || !options.gpio_script.empty()) {
+        std::cerr << "skinrender: --quality " << preset_name
+                  << " overrides the quality switch (not read)\n";
+      }
+    } else if (!options.gpio_script.empty() || board.quality_switch.enabled) {
+      std::unique_ptr<GpioLineSource> source;
+      int64_t start_ns = 0;
+      if (!options.gpio_script.empty()) {
+        if (!board.quality_switch.enabled) {
+          throw OptionError("--gpio-script " + options.gpio_script + ": board " + board.name +
+                            " has no quality switch wired");
+        }
+        try {
+          source = loadScriptedLineSource(options.gpio_script, &clock);
+        } catch (const std::invalid_argument& e) {
+          throw OptionError(std::string("--gpio-script ") + e.what());
+        }
+      } else {
+        source = makeSystemLineSource();
+        start_ns = monotonicNowNs();
+      }
+      quality_switch = std::make_unique<QualitySwitch>(board, std::move(source), start_ns);
+      for (const auto& w : quality_switch->takeWarnings()) {
+        std::cerr << "skinrender: warning: " << w << "\n";
+      }
+      preset_name = quality_switch->currentPreset();
+    }
+    RenderSettings settings = settingsFor(options, board, board.preset(preset_name));
+    std::cerr << "skinrender: board " << board.name << ", preset " << preset_name << "\n";
     if (settings.light_map_size > caps.max_texture_size) {
       throw OptionError("--lightmap " + std::to_string(settings.light_map_size) +
                         ": larger than this context's GL_MAX_TEXTURE_SIZE " +
@@ -178,22 +288,42 @@ int runRender(const RenderOptions& options) {
     if (options.scene_path.empty()) {
       scene = makeDefaultHeadScene();
     } else {
-      LoadResult loaded = loadGltfScene(options.scene_path);
+      LoadOptions load_options;
+      load_options.sidecar_path = options.sidecar;
+      LoadResult loaded = loadGltfScene(options.scene_path, load_options);
       for (const auto& w : loaded.warnings) std::cerr << "skinrender: warning: " << w << "\n";
       scene = std::move(loaded.scene);
     }
 
-    Renderer renderer(caps, scene, settings);
-    for (const auto& w : renderer.warnings()) std::cerr << "skinrender: warning: " << w << "\n";
-    std::cerr << "skinrender: light map " << renderer.lightMapFormat().name << ", plan "
-              << renderer.plan().describe() << "\n";
+    auto renderer = std::make_unique<Renderer>(caps, scene, settings);
+    for (const auto& w : renderer->warnings()) std::cerr << "skinrender: warning: " << w << "\n";
+    std::cerr << "skinrender: light map " << renderer->lightMapFormat().name << ", plan "
+              << renderer->plan().describe() << "\n";
+    const double frame_period_ms = 1000.0 / std::max(board.target_fps, 1);
 
     nlohmann::json frames = nlohmann::json::array();
     std::vector<double> frame_ms;
     std::map<std::string, std::vector<double>> pass_ms;
     for (int f = 0; f < options.frames; ++f) {
       const bool last = f + 1 == options.frames;
-      const FrameStats stats = renderer.renderFrame(last ? options.dump_dir : "");
+      // A switch change takes effect at the frame boundary: the next frame is whole in the
+      // new preset, and the old preset's targets are released before the new ones exist.
+      if (quality_switch) {
+        clock.setMs(f * frame_period_ms);
+        const int64_t now = options.gpio_script.empty() ? monotonicNowNs() : clock.nowNs();
+        if (auto change = quality_switch->pollPresetChange(now)) {
+          preset_name = *change;
+          settings = settingsFor(options, board, board.preset(preset_name));
+          renderer.reset();
+          renderer = std::make_unique<Renderer>(caps, scene, settings);
+          std::cerr << "skinrender: frame " << f << ": quality switch selects preset "
+                    << preset_name << " (" << renderer->plan().describe() << ")\n";
+        }
+        for (const auto& w : quality_switch->takeWarnings()) {
+          std::cerr << "skinrender: warning: " << w << "\n";
+        }
+      }
+      const FrameStats stats = renderer->renderFrame(last ? options.dump_dir : "");
       nlohmann::json passes = nlohmann::json::array();
       std::map<std::string, int> seen;
       for (const PassTiming& p : stats.passes) {
@@ -201,7 +331,10 @@ int runRender(const RenderOptions& options) {
         const int k = seen[p.pass]++;
         pass_ms[p.pass + (p.pass == "blur" ? "#" + std::to_string(k) : "")].push_back(p.ms);
       }
-      frames.push_back({{"frame", stats.frame},
+      frames.push_back({{"frame", f},
+                        {"preset", preset_name},
+                        {"light_map_size", renderer->plan().light_map_size},
+                        {"render_target_bytes", renderer->renderTargetBytes()},
                         {"passes", passes},
                         {"gpu_ms", stats.gpu_ms},
                         {"cpu_ms", stats.cpu_ms}});
@@ -209,7 +342,7 @@ int runRender(const RenderOptions& options) {
       // do, it is left out of the medians when there are more frames).
       if (f > 0 || options.frames == 1) frame_ms.push_back(stats.gpu_ms);
     }
-    const std::vector<std::uint8_t> image = renderer.finalImageRgba8();
+    const std::vector<std::uint8_t> image = renderer->finalImageRgba8();
     writePng(options.out, settings.width, settings.height, 4, image);
 
     nlohmann::json summary_passes = nlohmann::json::object();
@@ -219,23 +352,25 @@ int runRender(const RenderOptions& options) {
     }
     std::cerr << "skinrender: wrote " << options.out << " (" << settings.width << "x"
               << settings.height << "), median frame " << median(frame_ms) << " ms ("
-              << renderer.timingMethod() << ")\n";
+              << renderer->timingMethod() << ")\n";
     if (!options.stats_json.empty()) {
       nlohmann::json report = {
           {"platform", context->platformName()},
+          {"board", board.name},
+          {"preset", preset_name},
           {"platform_detail", context->detail()},
           {"gl_renderer", caps.renderer},
           {"gl_version", caps.version},
           {"light_map_format",
-           renderer.plan().light_map_size ? renderer.lightMapFormat().name : "none"},
-          {"timing_method", renderer.timingMethod()},
+           renderer->plan().light_map_size ? renderer->lightMapFormat().name : "none"},
+          {"timing_method", renderer->timingMethod()},
           {"technique", techniqueName(settings.technique)},
           {"size", {settings.width, settings.height}},
-          {"light_map_size", renderer.plan().light_map_size},
-          {"blur_passes", renderer.plan().count(PassKind::kBlur)},
+          {"light_map_size", renderer->plan().light_map_size},
+          {"blur_passes", renderer->plan().count(PassKind::kBlur)},
           {"poisson_taps", settings.poisson_taps},
-          {"plan", renderer.plan().describe()},
-          {"render_target_bytes", renderer.renderTargetBytes()},
+          {"plan", renderer->plan().describe()},
+          {"render_target_bytes", renderer->renderTargetBytes()},
           {"live_gl_objects", liveGlObjects()},
           {"frames", frames},
           {"median_frame_ms", median(frame_ms)},
@@ -247,6 +382,9 @@ int runRender(const RenderOptions& options) {
     }
     return 0;
   } catch (const OptionError& e) {
+    std::cerr << "skinrender: " << e.what() << "\n";
+    return 2;
+  } catch (const ConfigError& e) {
     std::cerr << "skinrender: " << e.what() << "\n";
     return 2;
   } catch (const InputError& e) {

@@ -1,6 +1,7 @@
 // `skinrender render`: options, and running them.
 #pragma once
 
+#include <set>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -19,7 +20,16 @@ struct RenderOptions {
   std::string dump_dir;
   std::string stats_json;
   bool verbose = false;
+  std::string board = "generic-mesa";  // shipped name or a board file
+  std::string quality;                 // preset name; overrides the quality switch
+  std::string gpio_script;             // scripted quality switch (see scripted_line_source.hpp)
+  std::string sidecar;                 // glTF side-car file (roles, external maps)
+  // Options given on the command line: they win over the board file and the preset.
+  std::set<std::string> explicit_options;
 };
+
+// Records which options the user gave, after parsing.
+void noteExplicitOptions(const CLI::App& command, RenderOptions* options);
 
 void addRenderOptions(CLI::App& command, RenderOptions* options);
 // Returns the process exit code: 0, 1 (GL/platform failure), 2 (bad input).
