@@ -75,19 +75,23 @@ float linearToSrgb(float c) {
   return c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
 }
 
-// Inverse of the atlas layout: which face and face coordinates a UV falls on, if any.
-bool atlasToFace(const glm::vec2& uv, int* face, float* s, float* t) {
+// Inverse of the atlas layout: the chart a UV falls on and its face coordinates. UVs in a
+// gutter take the nearest chart's edge, so the textures are dilated into the gutters and
+// mipmapping and bilinear filtering never mix a gutter colour into a chart's border.
+void atlasToFace(const glm::vec2& uv, int* face, float* s, float* t) {
+  float best = 1e9f;
   for (int f = 0; f < 6; ++f) {
     const ChartRect r = defaultHeadChart(f);
     const glm::vec2 st = (uv - r.origin) / r.size;
-    if (st.x >= 0.0f && st.x <= 1.0f && st.y >= 0.0f && st.y <= 1.0f) {
+    const glm::vec2 clamped = glm::clamp(st, glm::vec2(0.0f), glm::vec2(1.0f));
+    const float distance = glm::length((st - clamped) * r.size);
+    if (distance < best) {
+      best = distance;
       *face = f;
-      *s = st.x;
-      *t = st.y;
-      return true;
+      *s = clamped.x;
+      *t = clamped.y;
     }
   }
-  return false;
 }
 
 // How "ear" a direction is, 0..1.
@@ -210,7 +214,8 @@ Scene makeDefaultHeadScene(const DefaultHeadOptions& options) {
       glm::vec3 linear(0.60f, 0.38f, 0.30f);
       int face = 0;
       float s = 0, t = 0;
-      if (atlasToFace(uv, &face, &s, &t)) {
+      atlasToFace(uv, &face, &s, &t);
+      {
         const glm::vec3 d = faceDirection(face, s, t);
         const float front = smoothstep(0.6f, 0.9f, d.z);
         const float lips = front * gaussian(d.y + 0.42f, 0.05f) * gaussian(d.x, 0.16f);
@@ -238,7 +243,7 @@ Scene makeDefaultHeadScene(const DefaultHeadOptions& options) {
       const glm::vec2 uv((x + 0.5f) / kernel.width, (y + 0.5f) / kernel.height);
       int face = 0;
       float s = 0, t = 0;
-      if (!atlasToFace(uv, &face, &s, &t)) continue;
+      atlasToFace(uv, &face, &s, &t);
       const float ear = earWeight(faceDirection(face, s, t));
       kernel.pixels[static_cast<std::size_t>(y) * kernel.width + x] =
           toByte((128.0f + 127.0f * ear) / 255.0f);
@@ -265,6 +270,19 @@ Scene makeDefaultHeadScene(const DefaultHeadOptions& options) {
   scene.camera.near_m = 0.05f;
   scene.camera.far_m = 5.0f;
   return scene;
+}
+
+std::vector<DirectionalLight> defaultLightRig() {
+  DirectionalLight key;
+  key.direction = glm::normalize(glm::vec3(-0.55f, 0.45f, 0.70f));
+  key.color = glm::vec3(1.0f, 0.96f, 0.9f);
+  key.intensity = 1.5f;
+  key.casts_shadow = true;
+  DirectionalLight fill;
+  fill.direction = glm::normalize(glm::vec3(0.8f, 0.1f, 0.45f));
+  fill.color = glm::vec3(0.75f, 0.85f, 1.0f);
+  fill.intensity = 0.3f;
+  return {key, fill};
 }
 
 }  // namespace skin

@@ -8,7 +8,7 @@ namespace skin {
 
 struct DefaultHeadOptions {
   int grid = 48;  // quads per side of each of the six cube-face charts
-  int albedo_size = 512;
+  int albedo_size = 1024;
   int kernel_map_size = 256;
 };
 
@@ -16,6 +16,11 @@ struct DefaultHeadOptions {
 // seams and dilation matter. Key light (shadow caster) from the upper left front, fill light
 // from the right. Kernel-size map: 1x on the face, 2x on the ears (thin, translucent).
 Scene makeDefaultHeadScene(const DefaultHeadOptions& options = {});
+
+// The default head's lights, for scenes that bring none (loaded files without lights): a
+// shadow-casting key from the upper left front and a dim, cool fill from the right, both
+// given in world space for a camera on +Z.
+std::vector<DirectionalLight> defaultLightRig();
 
 // The head's surface: distance from the centre along unit direction `d`, in metres.
 float defaultHeadRadius(const glm::vec3& d);
