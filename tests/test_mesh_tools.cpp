@@ -162,5 +162,66 @@ TEST(Bounds, WorldBoundsApplyTheModelMatrix) {
   EXPECT_EQ(worldBounds(Scene{}).radius(), 0.0f);
 }
 
+TEST(UvRemap, FitsTheBoundsIntoTheUnitSquareKeepingTheAspect) {
+  std::vector<glm::vec2> uv = {{-1, 0}, {5, 1}, {2, 3}};
+  const UvRange was = remapUvsIntoUnitSquare(uv);
+  EXPECT_EQ(was.min, glm::vec2(-1, 0));
+  EXPECT_EQ(was.max, glm::vec2(5, 3));
+  // The longer side (6 in u) becomes 1; v keeps its proportion, 3/6.
+  EXPECT_EQ(uv[0], glm::vec2(0, 0));
+  EXPECT_EQ(uv[1], glm::vec2(1, 1.0f / 6));
+  EXPECT_EQ(uv[2], glm::vec2(0.5f, 0.5f));
+  std::vector<glm::vec2> point = {{3, 3}, {3, 3}};
+  remapUvsIntoUnitSquare(point);  // nothing to fit
+  EXPECT_EQ(point[1], glm::vec2(3, 3));
+}
+
+// A square of side 0.5 at a 256² raster holds exactly 128² texel centres.
+TEST(UvOverlapCheck, TwoTrianglesSharingAnEdgeCoverTheSquareOnce) {
+  const std::vector<glm::vec2> uv = {{0, 0}, {0.5f, 0}, {0.5f, 0.5f}, {0, 0.5f}};
+  const auto o = measureUvOverlap(uv, {0, 1, 2, 0, 2, 3});
+  ASSERT_TRUE(o);
+  EXPECT_EQ(o->covered_texels, 128u * 128u - 128u);  // the diagonal's centres lie on the edge
+  EXPECT_EQ(o->overlapping_texels, 0u);
+}
+
+TEST(UvOverlapCheck, AMirroredCopyOnTopOverlapsEverywhere) {
+  const std::vector<glm::vec2> uv = {{0, 0}, {0.5f, 0}, {0.5f, 0.5f}, {0, 0.5f}};
+  // Second quad: the same UVs wound the other way, as a mirrored half of a face is.
+  const auto o = measureUvOverlap(uv, {0, 1, 2, 0, 2, 3, 2, 1, 0, 3, 2, 0});
+  ASSERT_TRUE(o);
+  EXPECT_EQ(o->overlapping_texels, o->covered_texels);
+  EXPECT_GT(o->covered_texels, 0u);
+  // Half the square each: no overlap.
+  const auto half = measureUvOverlap(uv, {0, 1, 2, 2, 3, 0});
+  EXPECT_EQ(half->overlapping_texels, 0u);
+}
+
+TEST(UvOverlapCheck, GivesUpPastItsBudget) {
+  const std::vector<glm::vec2> uv = {{0, 0}, {1, 0}, {1, 1}};
+  EXPECT_FALSE(measureUvOverlap(uv, {0, 1, 2}, 256, 1000));
+  EXPECT_TRUE(measureUvOverlap(uv, {0, 1, 2}, 256, 256 * 256));
+}
+
+// The bounding sphere touches the view cone: the angle between the view axis and the line
+// to the sphere's edge is half the field of view.
+TEST(Framing, TheBoundingSphereJustFitsTheNarrowerFieldOfView) {
+  const Bounds b{{-0.1f, -0.2f, 0.0f}, {0.1f, 0.2f, 0.2f}};
+  for (float aspect : {1.0f, 1.6f, 0.5f}) {
+    const Camera c = frameBounds(b, 30.0f, aspect);
+    EXPECT_EQ(c.target, b.center());
+    EXPECT_FLOAT_EQ(c.position.x, b.center().x);
+    EXPECT_FLOAT_EQ(c.position.y, b.center().y);
+    const float d = c.position.z - b.center().z;
+    const float hfov = 2.0f * std::atan(std::tan(glm::radians(15.0f)) * aspect);
+    const float half = 0.5f * std::min(glm::radians(30.0f), hfov);
+    EXPECT_NEAR(std::asin(b.radius() / d), half, 1e-5f) << aspect;
+    EXPECT_GT(c.near_m, 0.0f);
+    EXPECT_LT(c.near_m, d - b.radius());
+    EXPECT_GT(c.far_m, d + b.radius());
+    EXPECT_FLOAT_EQ(c.vertical_fov_deg, 30.0f);
+  }
+}
+
 }  // namespace
 }  // namespace skin

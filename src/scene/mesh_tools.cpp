@@ -9,6 +9,11 @@
 namespace skin {
 namespace {
 
+std::int64_t floorDiv(std::int64_t a, std::int64_t b) {
+  const std::int64_t q = a / b;
+  return (a % b != 0 && a < 0) ? q - 1 : q;
+}
+
 // Exact-position key: welding is for vertices a UV seam duplicated, which exporters write
 // with bit-identical positions.
 struct PositionKey {
@@ -169,6 +174,108 @@ std::optional<std::size_t> firstUvOutsideUnitSquare(const std::vector<glm::vec2>
     }
   }
   return std::nullopt;
+}
+
+UvRange remapUvsIntoUnitSquare(std::vector<glm::vec2>& uv) {
+  if (uv.empty()) return UvRange{};
+  UvRange r{glm::vec2(std::numeric_limits<float>::max()),
+            glm::vec2(std::numeric_limits<float>::lowest())};
+  for (const glm::vec2& t : uv) {
+    r.min = glm::min(r.min, t);
+    r.max = glm::max(r.max, t);
+  }
+  // Division in double: a span of a few units must map its ends to exactly 0 and 1.
+  const double span = std::max(double{r.max.x} - r.min.x, double{r.max.y} - r.min.y);
+  if (!(span > 0.0) || !std::isfinite(span)) return r;
+  for (glm::vec2& t : uv) {
+    t = glm::vec2(glm::dvec2(glm::dvec2(t) - glm::dvec2(r.min)) / span);
+  }
+  return r;
+}
+
+std::optional<UvOverlap> measureUvOverlap(const std::vector<glm::vec2>& uv,
+                                          const std::vector<std::uint32_t>& indices, int grid,
+                                          std::size_t max_tests) {
+  struct P {
+    std::int64_t x, y;
+  };
+  // Fixed point, 8 sub-texel bits: texel centres and vertices on one integer lattice, so
+  // the edge functions below are exact (|value| < (3 * grid * 256)², far inside int64).
+  constexpr std::int64_t kSub = 256;
+  const double scale = static_cast<double>(grid) * kSub;
+  const auto fixed = [&](const glm::vec2& t) {
+    const glm::dvec2 c = glm::clamp(glm::dvec2(t), -1.0, 2.0);
+    return P{std::llround(c.x * scale), std::llround(c.y * scale)};
+  };
+  const auto edge = [](const P& a, const P& b, const P& p) {
+    return (b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x);
+  };
+  struct Tri {
+    P a, b, c;
+    int x0, x1, y0, y1;  // texel range of the bounding box, inclusive
+  };
+  std::vector<Tri> tris;
+  tris.reserve(indices.size() / 3);
+  std::size_t tests = 0;
+  for (std::size_t i = 0; i + 2 < indices.size(); i += 3) {
+    if (indices[i] >= uv.size() || indices[i + 1] >= uv.size() || indices[i + 2] >= uv.size()) {
+      continue;
+    }
+    Tri t{fixed(uv[indices[i]]), fixed(uv[indices[i + 1]]), fixed(uv[indices[i + 2]]), 0, 0, 0, 0};
+    const std::int64_t area = edge(t.a, t.b, t.c);
+    if (area == 0) continue;
+    if (area < 0) std::swap(t.b, t.c);  // mirrored charts overlap all the same
+    // Texel i's centre is at i * kSub + kSub / 2: the range whose centres can be inside.
+    const auto first = [&](std::int64_t v) {
+      return static_cast<int>(std::clamp<std::int64_t>(floorDiv(v - kSub / 2, kSub), 0, grid));
+    };
+    const auto last = [&](std::int64_t v) {
+      return static_cast<int>(std::clamp<std::int64_t>(floorDiv(v - kSub / 2, kSub), -1, grid - 1));
+    };
+    t.x0 = first(std::min({t.a.x, t.b.x, t.c.x}));
+    t.y0 = first(std::min({t.a.y, t.b.y, t.c.y}));
+    t.x1 = last(std::max({t.a.x, t.b.x, t.c.x}));
+    t.y1 = last(std::max({t.a.y, t.b.y, t.c.y}));
+    if (t.x1 < t.x0 || t.y1 < t.y0) continue;
+    tests += static_cast<std::size_t>(t.x1 - t.x0 + 1) * static_cast<std::size_t>(t.y1 - t.y0 + 1);
+    if (tests > max_tests) return std::nullopt;
+    tris.push_back(t);
+  }
+  std::vector<std::uint8_t> count(static_cast<std::size_t>(grid) * grid, 0);
+  for (const Tri& t : tris) {
+    for (int y = t.y0; y <= t.y1; ++y) {
+      for (int x = t.x0; x <= t.x1; ++x) {
+        const P p{x * kSub + kSub / 2, y * kSub + kSub / 2};
+        if (edge(t.a, t.b, p) > 0 && edge(t.b, t.c, p) > 0 && edge(t.c, t.a, p) > 0) {
+          std::uint8_t& n = count[static_cast<std::size_t>(y) * grid + x];
+          if (n < 2) ++n;
+        }
+      }
+    }
+  }
+  UvOverlap out;
+  for (std::uint8_t n : count) {
+    out.covered_texels += n >= 1;
+    out.overlapping_texels += n >= 2;
+  }
+  return out;
+}
+
+Camera frameBounds(const Bounds& bounds, float vertical_fov_deg, float aspect) {
+  Camera cam;
+  const float fov = glm::radians(std::clamp(vertical_fov_deg, 1.0f, 170.0f));
+  const float hfov = 2.0f * std::atan(std::tan(0.5f * fov) * (aspect > 0.0f ? aspect : 1.0f));
+  const float radius = std::max(bounds.radius(), 1e-4f);
+  // The sphere touches the narrower of the two view cones.
+  const float distance = radius / std::sin(0.5f * std::min(fov, hfov));
+  cam.target = bounds.center();
+  cam.position = cam.target + glm::vec3(0.0f, 0.0f, distance);
+  cam.up = glm::vec3(0.0f, 1.0f, 0.0f);
+  cam.vertical_fov_deg = glm::degrees(fov);
+  // distance > radius always (sin < 1): near halfway to the sphere keeps depth precision.
+  cam.near_m = 0.5f * (distance - radius);
+  cam.far_m = distance + 2.0f * radius;
+  return cam;
 }
 
 bool normalizeNormals(std::vector<glm::vec3>& normals) {

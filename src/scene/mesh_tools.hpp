@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <vector>
 
@@ -36,6 +37,34 @@ std::optional<std::size_t> firstIndexOutOfRange(const Mesh& mesh);
 // UVs must lie in [0,1] (within `tolerance`) where they address the light-map atlas.
 std::optional<std::size_t> firstUvOutsideUnitSquare(const std::vector<glm::vec2>& uv,
                                                     float tolerance = 1e-4f);
+
+// Fits the UVs' bounding box into [0,1]², uniformly (the aspect is kept, so texel density
+// stays even); a linear map, so it neither adds nor removes overlaps. Returns the bounds
+// before the remap; nothing changes when they are empty or zero-sized.
+struct UvRange {
+  glm::vec2 min{0.0f};
+  glm::vec2 max{0.0f};
+};
+UvRange remapUvsIntoUnitSquare(std::vector<glm::vec2>& uv);
+
+// How much of a light-map unwrap is covered by more than one triangle: texel centres of a
+// `grid`² raster of [0,1]² are tested against every triangle (either winding) with exact
+// fixed-point edge functions, strictly inside, so triangles that share an edge never count
+// twice. Overlapping texels mix the irradiance of the surfaces that share them.
+struct UvOverlap {
+  std::size_t covered_texels = 0;      // covered by at least one triangle
+  std::size_t overlapping_texels = 0;  // covered by two or more
+};
+// Nothing when the check would test more than `max_tests` texel/triangle pairs (the cost
+// is bounded, so a huge or heavily overlapping unwrap is reported as not checked).
+std::optional<UvOverlap> measureUvOverlap(const std::vector<glm::vec2>& uv,
+                                          const std::vector<std::uint32_t>& indices, int grid = 256,
+                                          std::size_t max_tests = std::size_t{1} << 24);
+
+// A camera on +Z of the bounds' centre, looking at it (up +Y), far enough that the bounding
+// sphere fits both the vertical field of view and the horizontal one `aspect` gives;
+// near and far planes bracket the sphere.
+Camera frameBounds(const Bounds& bounds, float vertical_fov_deg, float aspect);
 
 // Renormalises normals; returns false when one is zero or not finite (then recompute).
 bool normalizeNormals(std::vector<glm::vec3>& normals);
