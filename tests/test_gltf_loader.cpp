@@ -7,10 +7,12 @@
 #include <cstdio>
 #include <fstream>
 #include <functional>
+#include <limits>
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <nlohmann/json.hpp>
 
+#include "scene/default_head.hpp"
 #include "scene/gltf_loader.hpp"
 #include "scene/gltf_writer.hpp"
 #include "scene/mesh_tools.hpp"
@@ -213,6 +215,53 @@ TEST(GeneratedGltf, IndexTypes8_16_32AllGiveTheSameTriangles) {
     EXPECT_TRUE(r.warnings.empty());
     EXPECT_FALSE(r.scene.camera_from_file);
   }
+}
+
+// A file without a camera or lights is framed and lit like the default head.
+TEST(GeneratedGltf, NoCameraOrLightsGivesAFramedCameraAndTheDefaultRig) {
+  const LoadResult r = loadText(quad().gltfText());
+  EXPECT_FALSE(r.scene.camera_from_file);
+  const Camera expect = frameBounds(worldBounds(r.scene), 30.0f, 1.0f);
+  EXPECT_EQ(r.scene.camera.position, expect.position);
+  EXPECT_EQ(r.scene.camera.target, glm::vec3(0.1f, 0.1f, 0.0f));  // the quad's centre
+  EXPECT_GT(r.scene.camera.position.z, 0.1f);
+  const std::vector<DirectionalLight> rig = defaultLightRig();
+  ASSERT_EQ(r.scene.lights.size(), rig.size());
+  for (std::size_t i = 0; i < rig.size(); ++i) {
+    EXPECT_LT(glm::length(r.scene.lights[i].direction - rig[i].direction), 1e-6f);
+    EXPECT_EQ(r.scene.lights[i].casts_shadow, rig[i].casts_shadow);
+  }
+}
+
+// A file's camera behind the object, looking down +Z: the default key light still comes
+// from the viewer's upper left front, which is now world (+x, +y, -z).
+TEST(GeneratedGltf, TheDefaultRigTurnsWithTheFilesCamera) {
+  GltfFile f = quad();
+  f.doc["cameras"] = {{{"type", "perspective"}, {"perspective", {{"yfov", 0.5}, {"znear", 0.01}}}}};
+  f.doc["nodes"].push_back({{"camera", 0},
+                            {"translation", {0.1, 0.1, -1.0}},
+                            {"rotation", {0, 1, 0, 0}}});  // 180° about +Y
+  f.doc["scenes"][0]["nodes"].push_back(1);
+  const LoadResult r = loadText(f.gltfText());
+  ASSERT_TRUE(r.scene.camera_from_file);
+  const glm::vec3 key = defaultLightRig()[0].direction;
+  ASSERT_FALSE(r.scene.lights.empty());
+  EXPECT_LT(glm::length(r.scene.lights[0].direction - glm::vec3(-key.x, key.y, -key.z)), 1e-5f);
+}
+
+TEST(GeneratedGltf, TheDefaultRigIsTheDefaultHeadsLights) {
+  const std::vector<DirectionalLight> rig = defaultLightRig();
+  const Scene head = makeDefaultHeadScene({8, 16, 16});
+  ASSERT_EQ(head.lights.size(), rig.size());
+  for (std::size_t i = 0; i < rig.size(); ++i) {
+    EXPECT_EQ(head.lights[i].direction, rig[i].direction);
+    EXPECT_EQ(head.lights[i].color, rig[i].color);
+    EXPECT_EQ(head.lights[i].intensity, rig[i].intensity);
+    EXPECT_EQ(head.lights[i].casts_shadow, rig[i].casts_shadow);
+  }
+  EXPECT_TRUE(rig[0].casts_shadow);
+  EXPECT_LT(rig[0].direction.x, 0.0f);  // from the left
+  EXPECT_GT(rig[0].direction.y, 0.0f);  // above
 }
 
 TEST(GeneratedGltf, NonIndexedTrianglesGetSequentialIndices) {
@@ -430,6 +479,25 @@ TEST(GeneratedGltf, SidecarAttachesExternalImages) {
   EXPECT_MESSAGE([&] { loadGltfScene(glb, opt); }, "bad.json", "missing.png", "normal");
 }
 
+// Maps made for v = 0 at the bottom row (three.js TextureLoader's flipY) are flipped on load,
+// the same file unflipped where another entry does not ask for it.
+TEST(GeneratedGltf, SidecarFlipYFlipsThatEntrysImages) {
+  TempDir dir;
+  const std::string glb = dir.write("head.glb", quad().glb());
+  dir.write("col.png", png(1, 3, 1, {10, 20, 30}));  // rows top to bottom
+  LoadOptions opt;
+  opt.sidecar_path = dir.write("flip.json", R"({"meshes": {"*": {"base_color": "col.png",
+      "specular": "col.png", "flip_y": true}}})");
+  const Material m = loadGltfScene(glb, opt).scene.objects[0].material;
+  EXPECT_EQ(m.base_color->pixels, (std::vector<std::uint8_t>{30, 20, 10}));
+  EXPECT_EQ(m.specular_map->pixels, (std::vector<std::uint8_t>{30, 20, 10}));
+  opt.sidecar_path = dir.write("plain.json", R"({"meshes": {"*": {"base_color": "col.png"}}})");
+  EXPECT_EQ(loadGltfScene(glb, opt).scene.objects[0].material.base_color->pixels,
+            (std::vector<std::uint8_t>{10, 20, 30}));
+  opt.sidecar_path = dir.write("bad.json", R"({"meshes": {"*": {"flip_y": 1}}})");
+  EXPECT_MESSAGE([&] { loadGltfScene(glb, opt); }, "bad.json", "flip_y is not true or false");
+}
+
 TEST(GeneratedGltf, CameraFromTheFileIsUsed) {
   GltfFile f = quad();
   f.doc["cameras"] = {{{"type", "perspective"},
@@ -570,18 +638,74 @@ TEST(BadInput, OnlyDegenerateTriangles) {
   EXPECT_MESSAGE([&] { loadText(f.gltfText()); }, "mesh 0 primitive 0", "degenerate");
 }
 
-TEST(BadInput, SkinUvsOutsideTheUnitSquare) {
+// --- light-map UVs outside [0,1] ---------------------------------------------------------
+
+TEST(TiledUvs, AreRemappedForTheLightMapAndKeptForTheTextures) {
   GltfFile f = quad();
-  f.doc["accessors"][2] = f.doc["accessors"][2];
   std::vector<float> uv = {0, 1, 2, 1, 1, 0, 0, 0};
   f.doc["meshes"][0]["primitives"][0]["attributes"]["TEXCOORD_0"] = f.floats(uv, "VEC2", 2);
-  EXPECT_MESSAGE([&] { loadText(f.gltfText()); }, "accessor 4 (TEXCOORD_0) vertex 1",
+  const LoadResult r = loadText(f.gltfText());
+  const Mesh& m = r.scene.objects[0].mesh;
+  EXPECT_EQ(m.uv0[1], glm::vec2(2, 1));     // textures tile as authored
+  EXPECT_EQ(m.uv1[1], glm::vec2(1, 0.5f));  // the light map: (0..2, 0..1) fitted into [0,1]
+  EXPECT_EQ(&m.lightMapUv(), &m.uv1);
+  ASSERT_EQ(r.warnings.size(), 1u);  // one quad: no overlaps
+  for (const char* part : {"gen.gltf: mesh 0 primitive 0 (skin): accessor 4 (TEXCOORD_0)",
+                           "spans (0, 0)..(2, 1)", "remapped into [0,1]"}) {
+    EXPECT_NE(r.warnings[0].find(part), std::string::npos) << part << " not in " << r.warnings[0];
+  }
+}
+
+TEST(TiledUvs, ARejectPolicyRefusesThem) {
+  GltfFile f = quad();
+  std::vector<float> uv = {0, 1, 2, 1, 1, 0, 0, 0};
+  f.doc["meshes"][0]["primitives"][0]["attributes"]["TEXCOORD_0"] = f.floats(uv, "VEC2", 2);
+  LoadOptions reject;
+  reject.light_map_uvs = LightMapUvPolicy::kReject;
+  EXPECT_MESSAGE([&] { loadText(f.gltfText(), reject); }, "accessor 4 (TEXCOORD_0) vertex 1",
                  "outside [0,1]");
-  LoadOptions remap;
-  remap.remap_light_map_uvs = true;
-  const LoadResult r = loadText(f.gltfText(), remap);
-  EXPECT_EQ(r.scene.objects[0].mesh.uv1[1], glm::vec2(1.0f, 0.5f));
-  EXPECT_EQ(r.warnings.size(), 1u);
+}
+
+TEST(TiledUvs, ASeparateLightMapSetIsTheOneRemapped) {
+  GltfFile f = quad();
+  json& attr = f.doc["meshes"][0]["primitives"][0]["attributes"];
+  attr["TEXCOORD_0"] = f.floats({0, 3, 3, 3, 3, 0, 0, 0}, "VEC2", 2);  // tiles: left alone
+  attr["TEXCOORD_1"] = f.floats({0, 0, 0, 0, 4, 0, 4, 4}, "VEC2", 2);
+  const LoadResult r = loadText(f.gltfText());
+  const Mesh& m = r.scene.objects[0].mesh;
+  EXPECT_EQ(m.uv0[1], glm::vec2(3, 3));
+  EXPECT_EQ(m.uv1[2], glm::vec2(1, 0));
+  ASSERT_EQ(r.warnings.size(), 1u);
+  EXPECT_NE(r.warnings[0].find("accessor 5 (TEXCOORD_1)"), std::string::npos) << r.warnings[0];
+}
+
+// Two faces that repeat the same tile, as tiled boxes do: after the remap they share the
+// light-map texels, which a second warning says.
+TEST(TiledUvs, OverlappingChartsGetASecondWarning) {
+  GltfFile f;
+  json attr;
+  attr["POSITION"] = f.floats({0, 0, 0,    0.2f, 0, 0,    0.2f, 0.2f, 0,    0, 0.2f, 0,  //
+                               0, 0, 0.1f, 0.2f, 0, 0.1f, 0.2f, 0.2f, 0.1f, 0, 0.2f, 0.1f},
+                              "VEC3", 3);
+  attr["TEXCOORD_0"] = f.floats({0, 2, 2, 2, 2, 0, 0, 0, 0, 2, 2, 2, 2, 0, 0, 0}, "VEC2", 2);
+  f.primitive(attr, f.accessor(std::vector<std::uint16_t>{0, 1, 2, 0, 2, 3, 4, 5, 6, 4, 6, 7}, 5123,
+                               "SCALAR", 12));
+  const LoadResult r = loadText(f.gltfText());
+  ASSERT_EQ(r.warnings.size(), 2u);
+  EXPECT_NE(r.warnings[1].find("gen.gltf: mesh 0 primitive 0 (skin): the remapped light-map "
+                               "charts overlap: 100% of the covered light-map texels"),
+            std::string::npos)
+      << r.warnings[1];
+}
+
+TEST(BadInput, NonFiniteUvsAreErrorsWhateverThePolicy) {
+  for (float bad : {std::nanf(""), std::numeric_limits<float>::infinity()}) {
+    GltfFile f = quad();
+    f.doc["meshes"][0]["primitives"][0]["attributes"]["TEXCOORD_0"] =
+        f.floats({0, 1, bad, 1, 1, 0, 0, 0}, "VEC2", 2);
+    EXPECT_MESSAGE([&] { loadText(f.gltfText()); }, "mesh 0 primitive 0",
+                   "accessor 4 (TEXCOORD_0) element 1", "NaN or infinite");
+  }
 }
 
 TEST(BadInput, SkinWithoutUvs) {
@@ -746,7 +870,7 @@ TEST_F(SharedAssets, LeePerrySmithLoadsWithItsSideMaps) {
                              R"({"materials": {"Material.002": {
       "base_color": ")" + d + R"(/Map-COL.jpg", "normal": ")" +
                                  d + R"(/Infinite-Level_02_Tangent_SmoothUV.jpg", "specular": ")" +
-                                 d + R"(/Map-SPEC.jpg"}}})");
+                                 d + R"(/Map-SPEC.jpg", "flip_y": true}}})");
   const LoadResult r = loadGltfScene(file("LeePerrySmith/LeePerrySmith.glb"), o);
   ASSERT_EQ(r.scene.objects.size(), 1u);
   const SceneObject& head = r.scene.objects[0];
@@ -766,19 +890,24 @@ TEST_F(SharedAssets, TexturedSamplesLoad) {
   EXPECT_EQ(duck.scene.objects[0].mesh.vertexCount(), 2399u);
   EXPECT_TRUE(duck.scene.objects[0].material.base_color);
   EXPECT_TRUE(duck.scene.camera_from_file);
-  LoadOptions remap;  // the box and cube UVs tile (0..6, -1..1): not a light-map atlas
-  remap.remap_light_map_uvs = true;
+  LoadOptions reject;
+  reject.light_map_uvs = LightMapUvPolicy::kReject;
+  // The box and cube UVs tile (0..6, -1..1): remapped for the light map, with a warning.
   for (const char* f :
        {"BoxTextured/glTF-Binary/BoxTextured.glb", "BoxTextured/glTF-Embedded/BoxTextured.gltf",
         "BoxTextured/glTF/BoxTextured.gltf", "Cube/Cube.gltf"}) {
-    EXPECT_MESSAGE([&] { loadGltfScene(file(f)); }, f, "outside [0,1]");
-    const LoadResult r = loadGltfScene(file(f), remap);
+    const LoadResult r = loadGltfScene(file(f));
     ASSERT_EQ(r.scene.objects.size(), 1u) << f;
-    EXPECT_TRUE(r.scene.objects[0].material.base_color) << f;
-    EXPECT_EQ(r.scene.objects[0].material.base_color->width,
-              std::string(f) == "Cube/Cube.gltf" ? 512 : 211);
+    const SceneObject& o = r.scene.objects[0];
+    EXPECT_TRUE(o.material.base_color) << f;
+    EXPECT_EQ(o.material.base_color->width, std::string(f) == "Cube/Cube.gltf" ? 512 : 211);
+    EXPECT_FALSE(firstUvOutsideUnitSquare(o.mesh.lightMapUv())) << f;
+    EXPECT_TRUE(firstUvOutsideUnitSquare(o.mesh.uv0)) << f << ": the textures still tile";
+    ASSERT_FALSE(r.warnings.empty()) << f;
+    EXPECT_NE(r.warnings[0].find("(TEXCOORD_0) spans"), std::string::npos) << r.warnings[0];
+    EXPECT_MESSAGE([&] { loadGltfScene(file(f), reject); }, f, "outside [0,1]");
   }
-  const LoadResult cube = loadGltfScene(file("Cube/Cube.gltf"), remap);
+  const LoadResult cube = loadGltfScene(file("Cube/Cube.gltf"));
   EXPECT_EQ(cube.scene.objects[0].mesh.tangents.size(), 36u);  // from the file
 }
 

@@ -20,6 +20,7 @@
 #include <glm/gtc/type_ptr.hpp>
 #include <nlohmann/json.hpp>
 
+#include "scene/default_head.hpp"
 #include "scene/mesh_tools.hpp"
 
 // stb_image with internal linkage: tinygltf's shared library does not export its copy, and a
@@ -278,6 +279,7 @@ struct SidecarEntry {
   std::optional<MeshRole> role;
   std::optional<std::string> base_color, normal, specular, kernel_size, occlusion;
   std::optional<float> normal_scale, roughness, specular_intensity;
+  bool flip_y = false;  // the entry's images keep v = 0 in their bottom row
 };
 
 struct Sidecar {
@@ -965,11 +967,12 @@ class GltfLoader {
 
   // --- side-car -----------------------------------------------------------------------------
 
-  const Image& sidecarImage(const std::string& relative, const std::string& what) {
+  const Image& sidecarImage(const std::string& relative, const std::string& what, bool flip_y) {
     const std::string path = !relative.empty() && relative[0] == '/'
                                  ? relative
                                  : dirName(sidecar_.path) + "/" + relative;
-    if (const auto it = sidecar_images_.find(path); it != sidecar_images_.end()) return it->second;
+    const std::string key = (flip_y ? "flipped:" : "") + path;
+    if (const auto it = sidecar_images_.find(key); it != sidecar_images_.end()) return it->second;
     std::vector<std::uint8_t> bytes;
     std::string why;
     const auto sfail = [&](const std::string& msg) -> void {
@@ -999,18 +1002,27 @@ class GltfLoader {
     img.channels = comp;
     img.pixels.assign(px, px + static_cast<std::size_t>(w) * h * comp);
     stbi_image_free(px);
-    return sidecar_images_.emplace(path, std::move(img)).first->second;
+    if (flip_y) {
+      const std::size_t row = static_cast<std::size_t>(w) * comp;
+      for (int y = 0; y < h / 2; ++y) {
+        std::swap_ranges(img.pixels.begin() + static_cast<std::ptrdiff_t>(y * row),
+                         img.pixels.begin() + static_cast<std::ptrdiff_t>((y + 1) * row),
+                         img.pixels.begin() + static_cast<std::ptrdiff_t>((h - 1 - y) * row));
+      }
+    }
+    return sidecar_images_.emplace(key, std::move(img)).first->second;
   }
 
   void applySidecarEntry(const SidecarEntry& e, const std::string& what, SceneObject& obj) {
     if (e.role) obj.role = *e.role;
-    if (e.base_color) obj.material.base_color = sidecarImage(*e.base_color, what + " base_color");
-    if (e.normal) obj.material.normal_map = sidecarImage(*e.normal, what + " normal");
-    if (e.specular) obj.material.specular_map = sidecarImage(*e.specular, what + " specular");
-    if (e.kernel_size) {
-      obj.material.kernel_size_map = sidecarImage(*e.kernel_size, what + " kernel_size");
-    }
-    if (e.occlusion) obj.material.occlusion_map = sidecarImage(*e.occlusion, what + " occlusion");
+    const auto image = [&](const std::string& file, const char* key) -> const Image& {
+      return sidecarImage(file, what + " " + key, e.flip_y);
+    };
+    if (e.base_color) obj.material.base_color = image(*e.base_color, "base_color");
+    if (e.normal) obj.material.normal_map = image(*e.normal, "normal");
+    if (e.specular) obj.material.specular_map = image(*e.specular, "specular");
+    if (e.kernel_size) obj.material.kernel_size_map = image(*e.kernel_size, "kernel_size");
+    if (e.occlusion) obj.material.occlusion_map = image(*e.occlusion, "occlusion");
     if (e.normal_scale) obj.material.normal_scale = *e.normal_scale;
     if (e.roughness) obj.material.roughness = *e.roughness;
     if (e.specular_intensity) obj.material.specular_intensity = *e.specular_intensity;
@@ -1130,22 +1142,28 @@ class GltfLoader {
     }
   }
 
-  // Fits the unwrap's UV bounding box into [0,1] (uniformly, keeping the aspect) as a
-  // separate light-map set; material textures keep sampling the original, tiling UVs.
-  void remapLightMapUvs(Mesh& m, const std::string& where, int set) {
-    glm::vec2 lo(std::numeric_limits<float>::max()), hi(std::numeric_limits<float>::lowest());
-    for (const glm::vec2& uv : m.lightMapUv()) {
-      lo = glm::min(lo, uv);
-      hi = glm::max(hi, uv);
-    }
-    const float span = std::max(hi.x - lo.x, hi.y - lo.y);
-    if (!(span > 0.0f)) return;
+  // See "Light-map UVs" in the header. `set` is the TEXCOORD set the unwrap came from.
+  void remapLightMapUvs(const PrimitiveMesh& pm, Mesh& m, const std::string& where, int set) {
     std::vector<glm::vec2> remapped = m.lightMapUv();
-    for (glm::vec2& uv : remapped) uv = (uv - lo) / span;
+    const UvRange was = remapUvsIntoUnitSquare(remapped);
+    const std::optional<UvOverlap> overlap = measureUvOverlap(remapped, m.indices);
     std::ostringstream msg;
-    msg << where << ": TEXCOORD_" << set << " spans (" << lo.x << ", " << lo.y << ")..(" << hi.x
-        << ", " << hi.y << "); remapped into [0,1] for the light map (overlaps are not checked)";
+    msg << where << " (skin): accessor " << pm.uv_accessor[set] << " (TEXCOORD_" << set
+        << ") spans (" << was.min.x << ", " << was.min.y << ")..(" << was.max.x << ", " << was.max.y
+        << "), outside [0,1]: remapped into [0,1] for the light map; material "
+        << "textures keep the original UVs";
+    if (!overlap) msg << " (overlaps not checked: the unwrap is too large for the quick check)";
     warn(msg.str());
+    if (overlap && overlap->overlapping_texels > 0) {
+      std::ostringstream o;
+      o.precision(3);
+      o << where << " (skin): the remapped light-map charts overlap: "
+        << 100.0 * static_cast<double>(overlap->overlapping_texels) /
+               static_cast<double>(overlap->covered_texels)
+        << "% of the covered light-map texels are covered more than once, so those surfaces "
+        << "share irradiance (a TEXCOORD_1 unwrap without overlaps avoids it)";
+      warn(o.str());
+    }
     m.uv1 = std::move(remapped);
   }
 
@@ -1160,9 +1178,11 @@ class GltfLoader {
              " (skin): no TEXCOORD_0: texture-space rendering needs a UV unwrap (mark "
              "it \"opaque\" with extras skin_role or the side-car if it is not skin)");
       }
-      if (options_.remap_light_map_uvs && firstUvOutsideUnitSquare(m.lightMapUv())) {
-        remapLightMapUvs(m, where, set);
+      if (options_.light_map_uvs == LightMapUvPolicy::kRemap &&
+          firstUvOutsideUnitSquare(m.lightMapUv())) {
+        remapLightMapUvs(pm, m, where, set);
       }
+      // Still outside: the policy is kReject, or every UV is the same point (nothing to fit).
       if (const auto bad = firstUvOutsideUnitSquare(m.lightMapUv())) {
         const glm::vec2 uv = m.lightMapUv()[*bad];
         std::ostringstream msg;
@@ -1244,8 +1264,29 @@ class GltfLoader {
     }
     applyUnits(scene);
     applyCamera(scene);
+    if (!scene.camera_from_file) {
+      scene.camera = frameBounds(worldBounds(scene), Camera{}.vertical_fov_deg, 1.0f);
+    }
     readLights(scene);
+    if (scene.lights.empty()) scene.lights = cameraRelativeRig(scene.camera);
     return scene;
+  }
+
+  // defaultLightRig() is given for a camera on +Z looking down -Z; turned with the actual
+  // camera, the key light still comes from the viewer's upper left front (a file's camera
+  // may look from any side; for a framed camera the turn is the identity).
+  static std::vector<DirectionalLight> cameraRelativeRig(const Camera& cam) {
+    std::vector<DirectionalLight> rig = defaultLightRig();
+    const glm::vec3 back = glm::normalize(cam.position - cam.target);
+    const glm::vec3 side = glm::cross(cam.up, back);
+    if (!std::isfinite(back.x + back.y + back.z) || !(glm::length(side) > 1e-6f)) return rig;
+    const glm::vec3 right = glm::normalize(side);
+    const glm::vec3 up = glm::cross(back, right);
+    for (DirectionalLight& l : rig) {
+      const glm::vec3 d = l.direction;
+      l.direction = glm::normalize(d.x * right + d.y * up + d.z * back);
+    }
+    return rig;
   }
 
   // Scene extras {"skin_lights": [...]}, as gltf_writer writes them.
@@ -1424,6 +1465,9 @@ Sidecar parseSidecar(const std::string& path, const LoadOptions& options,
         e.roughness = num();
       } else if (key == "specular_intensity") {
         e.specular_intensity = num();
+      } else if (key == "flip_y") {
+        if (!value.is_boolean()) sfail(what + " flip_y is not true or false");
+        e.flip_y = value.get<bool>();
       } else {
         warnings->push_back(path + ": " + what + ": unknown key '" + key + "' ignored");
       }

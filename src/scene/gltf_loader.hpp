@@ -20,9 +20,13 @@
 //                    "base_color": "Map-COL.jpg", "normal": "normal.jpg",
 //                    "normal_scale": 1.0, "specular": "Map-SPEC.jpg",
 //                    "kernel_size": "kernel.png", "occlusion": "ao.png",
-//                    "roughness": 0.5, "specular_intensity": 0.028 } } }
+//                    "roughness": 0.5, "specular_intensity": 0.028, "flip_y": true } } }
 // Image paths are relative to the side-car's folder (or absolute); "meshes" entries take
-// the same keys as "materials".
+// the same keys as "materials". glTF UVs address an image with v = 0 at its top row; maps
+// made for OpenGL-convention UVs (v = 0 at the bottom row, what three.js's TextureLoader
+// assumes with its default flipY) need "flip_y": true, which flips that entry's images
+// top to bottom on load. The LeePerrySmith maps are such maps: its users load them with
+// TextureLoader, and unflipped the lips land on the chin.
 //
 // Materials: base colour pixels stay 8-bit sRGB (the renderer decodes on the GPU);
 // roughness = roughnessFactor × the mean of the metallic-roughness texture's G channel.
@@ -33,9 +37,25 @@
 //
 // Geometry: TRIANGLES only (other modes are skipped with a warning; an error when nothing
 // is left). Zero-area triangles are dropped with a warning; an error when a primitive has
-// only those. The light-map unwrap (TEXCOORD_1, else TEXCOORD_0) of a skin mesh must exist
-// and lie in [0,1]. Missing normals are computed (angle-weighted); missing tangents are
-// computed when the material has a normal map (Lengyel, see mesh_tools.hpp).
+// only those. A skin mesh needs a light-map unwrap (TEXCOORD_1, else TEXCOORD_0), finite.
+// Missing normals are computed (angle-weighted); missing tangents are computed when the
+// material has a normal map (Lengyel, see mesh_tools.hpp).
+//
+// Light-map UVs outside [0,1] (LightMapUvPolicy::kRemap, the default): the unwrap's bounding
+// box is fitted into [0,1] uniformly and kept as the light-map set (Mesh::uv1), with a
+// warning naming the accessor; material textures keep sampling TEXCOORD_0 as authored, so
+// tiling still tiles. A linear remap keeps overlaps the UVs had: tiled UVs usually reuse one
+// tile for several faces, and those faces then share light-map texels (their irradiance
+// mixes). A second warning says so, from a 256² texel-centre raster of the remapped unwrap;
+// on very large unwraps (over 16M texel tests) the check is skipped and the first warning
+// says that. kReject refuses such a file instead.
+//
+// Camera and lights: with no (usable) perspective camera in the file, the camera frames the
+// scene's bounds (frameBounds in mesh_tools.hpp, 30° vertical, fitted for aspect 1 so any
+// landscape frame holds the whole bounding sphere) and camera_from_file stays false. With no
+// lights in the file (scene extras skin_lights), the scene gets defaultLightRig() turned
+// with the camera: the rig is given for a camera on +Z, so a file's camera looking from
+// elsewhere still sees the key light from its upper left front.
 //
 // Units: a scene whose largest extent is outside [min_extent_m, max_extent_m] was authored
 // in other units; it is rescaled (warning) or refused (UnitPolicy): by the power of ten
@@ -53,6 +73,7 @@
 namespace skin {
 
 enum class UnitPolicy { kRescale, kReject, kKeep };
+enum class LightMapUvPolicy { kRemap, kReject };
 
 struct LoadOptions {
   std::string sidecar_path;  // empty: look next to the file
@@ -65,9 +86,9 @@ struct LoadOptions {
   std::size_t max_vertices = 50'000'000;         // per primitive
   std::size_t max_accessor_count = 150'000'000;  // any accessor (indices included)
   std::size_t max_image_pixels = 16384u * 16384u;
-  // A skin mesh whose light-map UVs leave [0,1] (tiling UVs) is refused; true remaps the
-  // UV bounds into [0,1] as TEXCOORD_1 instead, with a warning.
-  bool remap_light_map_uvs = false;
+  // What to do with a skin mesh whose light-map UVs leave [0,1] (tiling UVs, as most sample
+  // models have): see "Light-map UVs" above.
+  LightMapUvPolicy light_map_uvs = LightMapUvPolicy::kRemap;
   // False: external buffers and images are refused (the fuzzer must not read the disk).
   bool allow_external_files = true;
 };
