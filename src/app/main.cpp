@@ -3,9 +3,11 @@
 
 #include <iostream>
 
+#include "bench_command.hpp"
 #include "config/board_catalog.hpp"
 #include "config/board_config.hpp"
 #include "quality_switch.hpp"
+#include "reference_command.hpp"
 #include "render_command.hpp"
 
 namespace {
@@ -56,6 +58,16 @@ int main(int argc, char** argv) {
       app.add_subcommand("gpio-check", "Read the board's quality switch now (wiring check)");
   gpio_check->add_option("--board", check_board, "Board name or file")->default_str("generic-mesa");
 
+  skin::ReferenceCommandOptions reference_options;
+  CLI::App* reference = app.add_subcommand(
+      "reference", "Render the CPU ground truth (ray-cast shadows, surface diffusion) to a PNG");
+  skin::addReferenceOptions(*reference, &reference_options);
+
+  skin::BenchCommandOptions bench_options;
+  CLI::App* bench = app.add_subcommand(
+      "bench", "Sweep the settings: frame time and error against the reference, Pareto front");
+  skin::addBenchOptions(*bench, &bench_options);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -72,6 +84,8 @@ int main(int argc, char** argv) {
     return skin::runRender(render_options);
   }
   if (boards->parsed()) return listBoards();
+  if (reference->parsed()) return skin::runReferenceCommand(reference_options);
+  if (bench->parsed()) return skin::runBenchCommand(bench_options);
   if (gpio_check->parsed()) return gpioCheck(check_board);
   return 2;
 }
