@@ -57,12 +57,13 @@ set_target_properties(skin_glad PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # --- Shaders: shaders_es/*.vert|*.frag embedded into the binary ----------------------------
 file(GLOB SKIN_SHADERS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/shaders_es/*.vert
      ${CMAKE_SOURCE_DIR}/shaders_es/*.frag)
+file(GLOB SKIN_SHADER_INCLUDES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/shaders_es/*.glsl)
 set(SKIN_SHADER_CPP ${CMAKE_BINARY_DIR}/generated/embedded_shaders.cpp)
 add_custom_command(
   OUTPUT ${SKIN_SHADER_CPP}
   COMMAND Python3::Interpreter ${CMAKE_SOURCE_DIR}/cmake/embed_shaders.py ${SKIN_SHADER_CPP}
           ${SKIN_SHADERS}
-  DEPENDS ${SKIN_SHADERS} ${CMAKE_SOURCE_DIR}/cmake/embed_shaders.py
+  DEPENDS ${SKIN_SHADERS} ${SKIN_SHADER_INCLUDES} ${CMAKE_SOURCE_DIR}/cmake/embed_shaders.py
   COMMENT "Embedding shaders_es/ into the binary"
   VERBATIM)
 

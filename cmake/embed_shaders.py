@@ -5,7 +5,28 @@ The shaders ship inside the binary so skinrender runs from any folder; the file 
 so a compile error can name the shader file and line.
 """
 import os
+import re
 import sys
+
+INCLUDE = re.compile(r'^\s*#include\s+"([^"]+)"\s*$')
+
+
+def expand(path: str) -> str:
+    """Inlines `#include "file.glsl"` lines (one level, from shaders_es/), then restores the
+    including file's line numbers with #line so compile errors still point at it."""
+    out = []
+    with open(path, encoding="utf-8") as f:
+        lines = f.read().split("\n")
+    for number, line in enumerate(lines, start=1):
+        match = INCLUDE.match(line)
+        if not match:
+            out.append(line)
+            continue
+        included = os.path.join(os.path.dirname(path), match.group(1))
+        with open(included, encoding="utf-8") as f:
+            out.append(f.read().rstrip("\n"))
+        out.append(f"#line {number + 1}")
+    return "\n".join(out)
 
 
 def main() -> int:
@@ -19,8 +40,7 @@ def main() -> int:
     ]
     for path in sources:
         name = os.path.basename(path)
-        with open(path, encoding="utf-8") as f:
-            text = f.read()
+        text = expand(path)
         if ')skin_shader"' in text:
             sys.exit(f"{path}: contains the raw-string delimiter")
         lines.append(f'      {{"shaders_es/{name}", R"skin_shader({text})skin_shader"}},')

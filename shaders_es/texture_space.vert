@@ -32,5 +32,7 @@ void main() {
   v_tangent = vec4(u_normal_matrix * a_tangent.xyz, a_tangent.w);
   v_uv0 = a_uv0;
   v_shadow_coord = u_object_to_shadow * vec4(a_position + a_normal * u_shadow_normal_offset, 1.0);
-  gl_Position = vec4(a_light_map_uv * 2.0 - 1.0, 0.0, 1.0);
+  // z = -1 is window depth 0 exactly: the cull mask value every later texture-space pass
+  // tests for EQUAL.
+  gl_Position = vec4(a_light_map_uv * 2.0 - 1.0, -1.0, 1.0);
 }

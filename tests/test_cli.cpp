@@ -132,9 +132,21 @@ TEST(Cli, StatsJsonNamesRendererFormatAndEveryExecutedPass) {
     names.push_back(p["name"]);
     EXPECT_GE(p["ms"].get<double>(), 0.0);
   }
-  const std::vector<std::string> expected = {"shadow", "irradiance", "blur",
-                                             "blur",   "blur",       "final"};
+  // The default head has a hair fringe: its translucent shadow pass runs after the opaque one.
+  const std::vector<std::string> expected = {"shadow", "hair_shadow", "cull", "irradiance",
+                                             "blur",   "blur",        "blur", "final"};
   EXPECT_EQ(names, expected);
+  // Per-frame culling and LOD state, and plausible timings: no pass outlasts its frame.
+  const auto& frame = j["frames"][2];
+  EXPECT_EQ(frame["lod"], "near");
+  EXPECT_EQ(frame["lightmap_reused"], false);
+  EXPECT_GT(frame["texel_fraction"].get<double>(), 0.0);
+  EXPECT_LT(frame["texel_fraction"].get<double>(), 1.0);
+  for (const auto& f : j["frames"]) {
+    double sum = 0;
+    for (const auto& p : f["passes"]) sum += p["ms"].get<double>();
+    EXPECT_LE(sum, f["cpu_ms"].get<double>() * 1.5 + 5.0);
+  }
   std::filesystem::remove(stats);
   std::filesystem::remove(png);
 }

@@ -51,12 +51,13 @@ class FinalPassTest : public test::GlTest {
     draw.material.base_color = glm::vec4(0.0f, 0.0f, 0.0f, 1.0f);
     draw.material.roughness = kRoughness;
     draw.material.specular_intensity = kRho;
+    draw.use_light_map = true;
     Lighting lighting;
     lighting.count = 1;
     lighting.direction[0] = key_;
     lighting.radiance[0] = glm::vec3(kRadiance);
     lighting.shadow_light = 0;
-    DepthTarget shadow(16, "unused shadow map");
+    DepthTarget shadow(16, false, "unused shadow map");
     lighting.shadow_map = &shadow;
     // The blurred light map: the key's irradiance N.L * radiance, times the visibility.
     RenderTarget light_map(kLightMap, kLightMap, formats::kRgba16f, DepthAttachment::kNone, "lm");
@@ -71,7 +72,7 @@ class FinalPassTest : public test::GlTest {
     }
     light_map.uploadRgbaFloat(lm);
     RenderTarget target(kImage, kImage, formats::kRgba8, DepthAttachment::kRenderbuffer24, "image");
-    FinalPass pass(Technique::kTextureSpace);
+    FinalPass pass;
     FinalInputs inputs;
     inputs.light_map = &light_map.texture();
     inputs.camera_position_head = eye;

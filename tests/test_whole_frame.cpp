@@ -22,6 +22,7 @@ RenderSettings smallSettings(int blur_passes) {
   s.light_map_size = kLightMap;
   s.blur_passes = blur_passes;
   s.shadow_map_size = 1024;
+  s.cull = false;  // these tests read whole light maps, including texels the camera cannot see
   return s;
 }
 
@@ -29,7 +30,7 @@ class WholeFrameTest : public test::GlTest {
  protected:
   // The key light alone, shadowed or not: where the two light maps differ is its shadow.
   std::vector<float> keyLightMap(bool shadow, int blur_passes) {
-    Scene scene = makeDefaultHeadScene({32, 128, 64});
+    Scene scene = makeDefaultHeadScene({32, 128, 64, false});
     DirectionalLight key = scene.lights[0];
     key.casts_shadow = shadow;
     scene.lights = {key};
@@ -121,7 +122,7 @@ TEST_F(WholeFrameTest, FramesHoldNoExtraGlObjects) {
 TEST_F(WholeFrameTest, PlainTechniqueNeedsNoLightMap) {
   RenderSettings s = smallSettings(4);
   s.technique = Technique::kPlain;
-  Renderer renderer(caps(), makeDefaultHeadScene({16, 64, 32}), s);
+  Renderer renderer(caps(), makeDefaultHeadScene({16, 64, 32, false}), s);
   const FrameStats stats = renderer.renderFrame();
   ASSERT_EQ(stats.passes.size(), 2u);
   EXPECT_EQ(stats.passes[0].pass, "shadow");

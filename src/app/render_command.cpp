@@ -5,6 +5,7 @@
 #include <sys/stat.h>
 #include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <iostream>
@@ -14,6 +15,7 @@
 #include "gl/capabilities.hpp"
 #include "gl/gl.hpp"
 #include "gl/objects.hpp"
+#include "render/camera_rig.hpp"
 #include "render/image_io.hpp"
 #include "render/renderer.hpp"
 #include "scene/default_head.hpp"
@@ -150,6 +152,31 @@ void addRenderOptions(CLI::App& command, RenderOptions* o) {
   command.add_option("--sidecar", o->sidecar,
                      "Side-car JSON for --scene: mesh roles and external maps (default: "
                      "<scene>.skin.json next to the file)");
+  command
+      .add_option("--camera-distance", o->camera_distance_m,
+                  "Camera distance from the head's centre in metres (default: the scene's)")
+      ->check(CLI::PositiveNumber);
+  command
+      .add_option("--camera-orbit", o->camera_orbit_deg,
+                  "Camera angle around the vertical axis in degrees; 180 looks at the back")
+      ->check(CLI::Range(-36000.0, 36000.0));
+  command
+      .add_option("--camera-elevation", o->camera_elevation_deg,
+                  "Camera height above the head's centre, in degrees")
+      ->check(CLI::Range(-89.9, 89.9));
+  command.add_flag("--camera-look-away", o->camera_look_away,
+                   "Point the camera away from the head (it is behind the camera)");
+  command
+      .add_option("--orbit-speed", o->orbit_speed_deg,
+                  "Orbit the camera by this many degrees per frame (with --frames)")
+      ->check(CLI::Range(-360.0, 360.0));
+  command
+      .add_option("--light-dir", o->light_dir,
+                  "Direction towards the key (shadow-casting) light, X,Y,Z in the scene's frame")
+      ->delimiter(',')
+      ->expected(3);
+  command.add_flag("--no-cull{false}", o->settings.cull,
+                   "Turn texture-space culling off (for comparison)");
   command.add_flag("-v,--verbose", o->verbose, "Say every platform fallback step tried");
 }
 
@@ -295,7 +322,35 @@ int runRender(const RenderOptions& options) {
       scene = std::move(loaded.scene);
     }
 
+    if (!options.light_dir.empty()) {
+      const glm::vec3 dir(options.light_dir[0], options.light_dir[1], options.light_dir[2]);
+      if (!(glm::length(dir) > 0.0f) || !std::isfinite(glm::length(dir))) {
+        throw OptionError("--light-dir: needs a non-zero finite direction X,Y,Z");
+      }
+      auto key = std::find_if(scene.lights.begin(), scene.lights.end(),
+                              [](const DirectionalLight& l) { return l.casts_shadow; });
+      if (key == scene.lights.end()) key = scene.lights.begin();
+      if (key == scene.lights.end()) throw OptionError("--light-dir: the scene has no light");
+      key->direction = glm::normalize(dir);
+    }
     auto renderer = std::make_unique<Renderer>(caps, scene, settings);
+    // Camera options orbit the head's centre; without them the scene's camera stays.
+    const bool orbit_camera = options.camera_distance_m > 0.0 ||
+                              options.explicit_options.count("--camera-orbit") ||
+                              options.explicit_options.count("--camera-elevation") ||
+                              options.camera_look_away || options.orbit_speed_deg != 0.0;
+    OrbitCamera orbit = orbitOf(scene.camera, renderer->headCenter());
+    if (options.camera_distance_m > 0.0) orbit.distance_m = options.camera_distance_m;
+    if (options.explicit_options.count("--camera-orbit"))
+      orbit.orbit_deg = options.camera_orbit_deg;
+    if (options.explicit_options.count("--camera-elevation")) {
+      orbit.elevation_deg = options.camera_elevation_deg;
+    }
+    orbit.look_away = options.camera_look_away;
+    if (orbit_camera) {
+      scene.camera = orbitCameraAround(renderer->headCenter(), renderer->headRadius(), orbit);
+      renderer->setCamera(scene.camera);
+    }
     for (const auto& w : renderer->warnings()) std::cerr << "skinrender: warning: " << w << "\n";
     std::cerr << "skinrender: light map " << renderer->lightMapFormat().name << ", plan "
               << renderer->plan().describe() << "\n";
@@ -316,12 +371,18 @@ int runRender(const RenderOptions& options) {
           settings = settingsFor(options, board, board.preset(preset_name));
           renderer.reset();
           renderer = std::make_unique<Renderer>(caps, scene, settings);
+          renderer->setCamera(scene.camera);
           std::cerr << "skinrender: frame " << f << ": quality switch selects preset "
                     << preset_name << " (" << renderer->plan().describe() << ")\n";
         }
         for (const auto& w : quality_switch->takeWarnings()) {
           std::cerr << "skinrender: warning: " << w << "\n";
         }
+      }
+      if (options.orbit_speed_deg != 0.0 && f > 0) {
+        orbit.orbit_deg += options.orbit_speed_deg;
+        scene.camera = orbitCameraAround(renderer->headCenter(), renderer->headRadius(), orbit);
+        renderer->setCamera(scene.camera);
       }
       const FrameStats stats = renderer->renderFrame(last ? options.dump_dir : "");
       nlohmann::json passes = nlohmann::json::array();
@@ -335,6 +396,11 @@ int runRender(const RenderOptions& options) {
                         {"preset", preset_name},
                         {"light_map_size", renderer->plan().light_map_size},
                         {"render_target_bytes", renderer->renderTargetBytes()},
+                        {"lod", lodName(stats.lod)},
+                        {"lightmap_reused", stats.light_map_reused},
+                        {"frustum_culled", stats.frustum_culled},
+                        {"texel_fraction", stats.texel_fraction},
+                        {"equivalent_distance_m", stats.equivalent_distance_m},
                         {"passes", passes},
                         {"gpu_ms", stats.gpu_ms},
                         {"cpu_ms", stats.cpu_ms}});

@@ -3,6 +3,7 @@
 
 #include <set>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -26,6 +27,13 @@ struct RenderOptions {
   std::string sidecar;                 // glTF side-car file (roles, external maps)
   // Options given on the command line: they win over the board file and the preset.
   std::set<std::string> explicit_options;
+  // Camera and light (issue: culling and LOD); unset values keep the scene's.
+  double camera_distance_m = 0.0;
+  double camera_orbit_deg = 0.0;
+  double camera_elevation_deg = 0.0;
+  bool camera_look_away = false;
+  double orbit_speed_deg = 0.0;   // per frame
+  std::vector<double> light_dir;  // towards the key light
 };
 
 // Records which options the user gave, after parsing.

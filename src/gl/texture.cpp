@@ -61,6 +61,19 @@ RenderTarget::RenderTarget(int width, int height, const TextureFormat& format,
   requireComplete(label + ", " + format.name);
 }
 
+DepthBuffer::DepthBuffer(int width, int height, const std::string& label)
+    : renderbuffer_(genRenderbuffer()), width_(width), height_(height) {
+  glBindRenderbuffer(GL_RENDERBUFFER, renderbuffer_.get());
+  glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, width, height);
+  checkGl("glRenderbufferStorage(" + label + ")");
+}
+
+void RenderTarget::attachSharedDepth(GLuint depth_renderbuffer) const {
+  glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_.get());
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_renderbuffer);
+  requireComplete(label_ + " with the shared cull-mask depth");
+}
+
 void RenderTarget::bindForDrawing() const {
   glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_.get());
   glViewport(0, 0, width(), height());
@@ -133,19 +146,27 @@ void RenderTarget::uploadRgbaFloat(const std::vector<float>& rgba) const {
   checkGl("glTexSubImage2D(" + label_ + ")");
 }
 
-DepthTarget::DepthTarget(int size, const std::string& label)
+DepthTarget::DepthTarget(int size, bool with_hair_opacity, const std::string& label)
     : depth_(size, size, formats::kDepth24, nullptr, {GL_LINEAR, GL_LINEAR, GL_CLAMP_TO_EDGE},
              label),
-      color_(size, size, formats::kRgba8, nullptr, {GL_LINEAR, GL_LINEAR, GL_CLAMP_TO_EDGE},
-             label + " transmittance"),
       framebuffer_(genFramebuffer()) {
+  if (with_hair_opacity) {
+    color_ = Texture2D(size, size, formats::kRgba8, nullptr, {GL_LINEAR, GL_LINEAR, GL_CLAMP_TO_EDGE},
+                       label + " hair opacity");
+  }
   // Hardware comparison: a sampler2DShadow lookup returns the filtered (PCF) visibility.
   glBindTexture(GL_TEXTURE_2D, depth_.name());
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
   glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_.get());
   glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, depth_.name(), 0);
-  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, color_.name(), 0);
+  if (color_) {
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, color_.name(), 0);
+  } else {
+    const GLenum none = GL_NONE;
+    glDrawBuffers(1, &none);
+    glReadBuffer(GL_NONE);
+  }
   requireComplete(label + ", " + formats::kDepth24.name);
 }
 

@@ -65,6 +65,9 @@ class RenderTarget {
   RenderTarget() = default;
   RenderTarget(int width, int height, const TextureFormat& format, DepthAttachment depth,
                const std::string& label, const SamplerState& sampler = {});
+  // Attaches `depth` (a renderbuffer of the same size, owned elsewhere) as the depth buffer:
+  // the light maps share one, which holds the texture-space cull mask.
+  void attachSharedDepth(GLuint depth_renderbuffer) const;
 
   void bindForDrawing() const;  // framebuffer + viewport
   const Texture2D& texture() const { return color_; }
@@ -88,19 +91,34 @@ class RenderTarget {
   std::string label_;
 };
 
-// A depth texture with a framebuffer, sampled with hardware depth comparison (PCF), plus an
-// RGBA8 colour attachment that holds the coloured transmittance of translucent casters (hair)
-// and stays white where only opaque casters are. (The colour attachment also keeps llvmpipe's
-// time-elapsed queries honest: on a depth-only framebuffer they report time since start-up.)
+// A 24-bit depth renderbuffer owned on its own, for attachment to several targets.
+class DepthBuffer {
+ public:
+  DepthBuffer() = default;
+  DepthBuffer(int width, int height, const std::string& label);
+  GLuint name() const { return renderbuffer_.get(); }
+  std::size_t bytes() const { return static_cast<std::size_t>(width_) * height_ * 4; }
+  explicit operator bool() const { return static_cast<bool>(renderbuffer_); }
+
+ private:
+  RenderbufferName renderbuffer_;
+  int width_ = 0;
+  int height_ = 0;
+};
+
+// A depth texture with a framebuffer, sampled with hardware depth comparison (PCF), and, when
+// the scene has hair, an RGBA8 colour attachment for the coloured opacity of translucent
+// casters (the hybrid projective method keeps opaque depth and hair opacity side by side).
 class DepthTarget {
  public:
   DepthTarget() = default;
-  DepthTarget(int size, const std::string& label);
+  DepthTarget(int size, bool with_hair_opacity, const std::string& label);
   void bindForDrawing() const;
   const Texture2D& texture() const { return depth_; }
-  const Texture2D& transmittance() const { return color_; }
+  const Texture2D& hairOpacity() const { return color_; }
+  bool hasHairOpacity() const { return static_cast<bool>(color_); }
   int size() const { return depth_.width(); }
-  std::size_t bytes() const { return depth_.bytes() + color_.bytes(); }
+  std::size_t bytes() const { return depth_.bytes() + (color_ ? color_.bytes() : 0); }
   explicit operator bool() const { return static_cast<bool>(framebuffer_); }
 
  private:

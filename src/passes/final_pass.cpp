@@ -5,11 +5,6 @@
 namespace skin {
 namespace {
 
-std::vector<std::string> techniqueDefines(Technique technique) {
-  if (technique == Technique::kPlain) return {"TECHNIQUE_PLAIN 1"};
-  return {};
-}
-
 float srgbEncode(float c) {
   c = std::fmax(0.0f, std::fmin(1.0f, c));
   return c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
@@ -17,8 +12,7 @@ float srgbEncode(float c) {
 
 }  // namespace
 
-FinalPass::FinalPass(Technique technique)
-    : technique_(technique), program_("final.vert", "final.frag", techniqueDefines(technique)) {}
+FinalPass::FinalPass() : program_("final.vert", "final.frag") {}
 
 void FinalPass::run(const RenderTarget& target, const std::vector<MeshDraw>& objects,
                     const Lighting& lighting, const FinalInputs& inputs) const {
@@ -41,27 +35,46 @@ void FinalPass::run(const RenderTarget& target, const std::vector<MeshDraw>& obj
   program_.set("u_exposure", inputs.exposure);
   program_.set("u_light_map", unit::kLightMap);
   program_.set("u_light_map_decode", inputs.light_map_decode);
-  if (technique_ == Technique::kTextureSpace) {
-    if (!inputs.light_map) throw GlError("final pass: texture-space technique without a light map");
-    inputs.light_map->bind(unit::kLightMap);
-  }
+  if (inputs.light_map) inputs.light_map->bind(unit::kLightMap);
   program_.set("u_albedo", unit::kAlbedo);
   program_.set("u_specular_map", unit::kSpecularMap);
-  for (const MeshDraw& draw : objects) {
-    setMeshUniforms(program_, draw);
-    program_.set("u_object_to_clip", draw.object_to_clip);
-    const MaterialTextures& m = draw.material;
-    program_.set("u_base_color", m.base_color);
-    program_.set("u_has_albedo", m.albedo ? 1 : 0);
-    if (m.albedo) m.albedo->bind(unit::kAlbedo);
-    program_.set("u_has_specular_map", m.specular_map ? 1 : 0);
-    if (m.specular_map) m.specular_map->bind(unit::kSpecularMap);
-    program_.set("u_roughness", m.roughness);
-    program_.set("u_specular_intensity", m.specular_intensity);
-    draw.mesh->draw();
+  program_.set("u_alpha_blend", 0);
+  for (const MeshDraw& d : objects) {
+    if (d.use_light_map && !inputs.light_map) {
+      throw GlError("final pass: a skin draw needs a light map and none was given");
+    }
+    if (d.role != MeshRole::kHair) draw(d);
   }
+  // Hair over the rest, both faces, blended; it must not hide what is behind it from depth.
+  glDisable(GL_CULL_FACE);
+  glEnable(GL_BLEND);
+  // The image stays opaque: blend colour only, keep the destination's alpha.
+  glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
+  glDepthMask(GL_FALSE);
+  program_.set("u_alpha_blend", 1);
+  for (const MeshDraw& d : objects) {
+    if (d.role == MeshRole::kHair) draw(d);
+  }
+  glDepthMask(GL_TRUE);
+  glDisable(GL_BLEND);
   glDisable(GL_CULL_FACE);
   checkGl("final pass");
+}
+
+void FinalPass::draw(const MeshDraw& d) const {
+  setMeshUniforms(program_, d);
+  program_.set("u_object_to_clip", d.object_to_clip);
+  program_.set("u_use_light_map", d.use_light_map ? 1 : 0);
+  const MaterialTextures& m = d.material;
+  program_.set("u_base_color", m.base_color);
+  program_.set("u_has_albedo", m.albedo ? 1 : 0);
+  if (m.albedo) m.albedo->bind(unit::kAlbedo);
+  program_.set("u_has_specular_map", m.specular_map ? 1 : 0);
+  if (m.specular_map) m.specular_map->bind(unit::kSpecularMap);
+  program_.set("u_roughness", m.roughness);
+  program_.set("u_specular_intensity", m.specular_intensity);
+  program_.set("u_alpha_cutoff", m.alpha_cutoff);
+  d.mesh->draw();
 }
 
 }  // namespace skin

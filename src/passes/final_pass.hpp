@@ -4,12 +4,11 @@
 
 #include "gl/program.hpp"
 #include "passes/pass_inputs.hpp"
-#include "render/render_settings.hpp"
 
 namespace skin {
 
 struct FinalInputs {
-  const Texture2D* light_map = nullptr;  // texture-space technique only
+  const Texture2D* light_map = nullptr;  // for the draws with use_light_map
   float light_map_decode = 1.0f;
   glm::vec3 camera_position_head{0.0f};
   glm::vec3 background{0.02f, 0.02f, 0.025f};  // linear
@@ -18,13 +17,14 @@ struct FinalInputs {
 
 class FinalPass {
  public:
-  explicit FinalPass(Technique technique);
-  // Clears `target` (colour + depth) and draws every object.
+  FinalPass();
+  // Clears `target` (colour + depth) and draws every object: opaque ones first, then hair,
+  // alpha-blended without depth writes.
   void run(const RenderTarget& target, const std::vector<MeshDraw>& objects,
            const Lighting& lighting, const FinalInputs& inputs) const;
 
  private:
-  Technique technique_;
+  void draw(const MeshDraw& draw) const;
   Program program_;
 };
 

@@ -1,22 +1,24 @@
 #include "passes/irradiance_pass.hpp"
 
+#include "passes/cull_pass.hpp"
+
 namespace skin {
 
 IrradiancePass::IrradiancePass() : program_("texture_space.vert", "irradiance.frag") {}
 
-void beginTextureSpaceRaster(const RenderTarget& target) {
+void beginTextureSpaceRaster(const RenderTarget& target, bool cull_mask) {
   target.bindForDrawing();
   // UV charts may be wound either way, and every covered texel must be shaded exactly once.
   glDisable(GL_CULL_FACE);
-  glDisable(GL_DEPTH_TEST);
+  useCullMask(cull_mask);
   glDisable(GL_BLEND);
   glClearColor(0.0f, 0.0f, 0.0f, 0.0f);
   glClear(GL_COLOR_BUFFER_BIT);
 }
 
 void IrradiancePass::run(const RenderTarget& light_map, const std::vector<MeshDraw>& skin,
-                         const Lighting& lighting, float encode_scale) const {
-  beginTextureSpaceRaster(light_map);
+                         const Lighting& lighting, float encode_scale, bool cull_mask) const {
+  beginTextureSpaceRaster(light_map, cull_mask);
   program_.use();
   setLightingUniforms(program_, lighting);
   program_.set("u_encode_scale", encode_scale);
@@ -24,6 +26,7 @@ void IrradiancePass::run(const RenderTarget& light_map, const std::vector<MeshDr
     setMeshUniforms(program_, draw);
     draw.mesh->draw();
   }
+  useCullMask(false);
   checkGl("irradiance pass");
 }
 

@@ -10,9 +10,10 @@ namespace skin {
 class IrradiancePass {
  public:
   IrradiancePass();
-  // Clears the light map to (0,0,0,0) = "no chart here", then shades every covered texel.
+  // Clears the light map to (0,0,0,0) = "no chart here", then shades every covered texel
+  // (with `cull_mask`, only those the cull pass kept).
   void run(const RenderTarget& light_map, const std::vector<MeshDraw>& skin,
-           const Lighting& lighting, float encode_scale) const;
+           const Lighting& lighting, float encode_scale, bool cull_mask = false) const;
 
  private:
   Program program_;
@@ -21,6 +22,7 @@ class IrradiancePass {
 }  // namespace skin
 
 namespace skin {
-// Binds `target`, clears it to (0,0,0,0) and sets the state for a texture-space raster.
-void beginTextureSpaceRaster(const RenderTarget& target);
+// Binds `target`, clears its colour to (0,0,0,0) and sets the state for a texture-space raster
+// (depth test EQUAL against the cull mask when `cull_mask`).
+void beginTextureSpaceRaster(const RenderTarget& target, bool cull_mask);
 }  // namespace skin

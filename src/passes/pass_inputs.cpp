@@ -11,6 +11,10 @@ void setLightingUniforms(const Program& program, const Lighting& lighting) {
   program.set("u_shadow_light", lighting.shadow_map ? lighting.shadow_light : -1);
   program.set("u_shadow_map", unit::kShadowMap);
   if (lighting.shadow_map) lighting.shadow_map->texture().bind(unit::kShadowMap);
+  const bool hair = lighting.shadow_map && lighting.hair_shadow;
+  program.set("u_has_hair_shadow", hair ? 1 : 0);
+  program.set("u_hair_opacity", unit::kHairOpacity);
+  if (hair) lighting.shadow_map->hairOpacity().bind(unit::kHairOpacity);
 }
 
 void setMeshUniforms(const Program& program, const MeshDraw& draw) {

@@ -9,6 +9,7 @@
 
 #include "gl/mesh_buffer.hpp"
 #include "gl/texture.hpp"
+#include "scene/scene.hpp"
 
 namespace skin {
 
@@ -25,6 +26,7 @@ inline constexpr int kShadowMap = 4;
 inline constexpr int kKernelSize = 5;
 inline constexpr int kStretch = 6;
 inline constexpr int kSource = 7;
+inline constexpr int kHairOpacity = 8;
 }  // namespace unit
 
 struct MaterialTextures {
@@ -35,6 +37,7 @@ struct MaterialTextures {
   float normal_scale = 1.0f;
   float roughness = 0.35f;
   float specular_intensity = 0.18f;
+  float alpha_cutoff = 0.0f;  // opaque draws discard below it (alpha-masked cards)
 };
 
 struct MeshDraw {
@@ -46,6 +49,8 @@ struct MeshDraw {
   glm::mat4 object_to_clip{1.0f};        // camera
   float shadow_normal_offset = 0.0f;     // object units
   MaterialTextures material;
+  MeshRole role = MeshRole::kSkin;
+  bool use_light_map = false;  // final pass: diffuse from the light map, else direct Lambert
 };
 
 struct Lighting {
@@ -54,6 +59,7 @@ struct Lighting {
   glm::vec3 radiance[kMaxLights];   // colour * intensity
   int shadow_light = -1;
   const DepthTarget* shadow_map = nullptr;
+  bool hair_shadow = false;  // the shadow map's colour attachment holds hair opacity
 };
 
 }  // namespace skin

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "passes/cull_pass.hpp"
+
 namespace skin {
 
 PoissonBlurPass::PoissonBlurPass(bool half_float_target)
@@ -11,14 +13,14 @@ PoissonBlurPass::PoissonBlurPass(bool half_float_target)
       empty_vertex_array_(genVertexArray()) {}
 
 void PoissonBlurPass::run(const RenderTarget& source, const RenderTarget& target,
-                          const BlurPassKernel& kernel, const BlurInputs& inputs,
-                          int dilate_texels) const {
+                          const BlurPassKernel& kernel, const BlurInputs& inputs, int dilate_texels,
+                          bool cull_mask) const {
   if (kernel.taps.size() > static_cast<std::size_t>(kMaxTaps)) {
     throw GlError("poisson blur: " + std::to_string(kernel.taps.size()) +
                   " taps exceed the shader's " + std::to_string(kMaxTaps));
   }
   target.bindForDrawing();
-  glDisable(GL_DEPTH_TEST);
+  useCullMask(cull_mask);
   glDisable(GL_BLEND);
   glDisable(GL_CULL_FACE);
   program_.use();
@@ -40,6 +42,7 @@ void PoissonBlurPass::run(const RenderTarget& source, const RenderTarget& target
   glBindVertexArray(empty_vertex_array_.get());
   glDrawArrays(GL_TRIANGLES, 0, 3);
   glBindVertexArray(0);
+  useCullMask(false);
   checkGl("poisson blur pass");
 }
 

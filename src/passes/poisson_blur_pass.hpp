@@ -21,9 +21,9 @@ class PoissonBlurPass {
   // `half_float_target`: the light maps are RGBA16F (the shader then rounds before storing).
   explicit PoissonBlurPass(bool half_float_target);
   // Reads `source`, writes `target` (same size). `dilate_texels` > 0 dilates charts by that
-  // many texels (the first pass).
+  // many texels (the first pass). `cull_mask`: only texels the cull pass kept are written.
   void run(const RenderTarget& source, const RenderTarget& target, const BlurPassKernel& kernel,
-           const BlurInputs& inputs, int dilate_texels) const;
+           const BlurInputs& inputs, int dilate_texels, bool cull_mask = false) const;
 
  private:
   Program program_;

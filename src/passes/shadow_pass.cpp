@@ -29,12 +29,10 @@ void ShadowPass::run(const DepthTarget& target, const std::vector<MeshDraw>& cas
   glDepthMask(GL_TRUE);
   glDisable(GL_CULL_FACE);  // both faces: thin parts (ears) must cast from either side
   glClearDepthf(1.0f);
-  glClearColor(1.0f, 1.0f, 1.0f, 1.0f);  // transmittance 1: nothing translucent in the way
   glDisable(GL_BLEND);
-  glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
-  glClear(GL_DEPTH_BUFFER_BIT);
-  glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-  glClear(GL_COLOR_BUFFER_BIT);
+  glClearColor(0.0f, 0.0f, 0.0f, 0.0f);  // hair opacity 0: nothing translucent in the way
+  glClear(target.hasHairOpacity() ? (GL_DEPTH_BUFFER_BIT | GL_COLOR_BUFFER_BIT)
+                                  : GL_DEPTH_BUFFER_BIT);
   glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);  // opaque casters write depth only
   // Slope-scaled bias against acne on surfaces at grazing angles to the light; the lookup
   // also offsets along the normal (see texture_space.vert).
@@ -42,6 +40,7 @@ void ShadowPass::run(const DepthTarget& target, const std::vector<MeshDraw>& cas
   glPolygonOffset(1.5f, 2.0f);
   program_.use();
   for (const MeshDraw& draw : casters) {
+    if (draw.role == MeshRole::kHair) continue;  // translucent: the hair shadow pass
     program_.set("u_object_to_light_clip", draw.object_to_light_clip);
     draw.mesh->draw();
   }

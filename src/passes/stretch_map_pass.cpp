@@ -7,7 +7,7 @@ namespace skin {
 StretchMapPass::StretchMapPass() : program_("texture_space.vert", "stretch_map.frag") {}
 
 void StretchMapPass::run(const RenderTarget& stretch_map, const std::vector<MeshDraw>& skin) const {
-  beginTextureSpaceRaster(stretch_map);
+  beginTextureSpaceRaster(stretch_map, false);
   program_.use();
   program_.set("u_mm_per_unit", 1000.0f);
   for (const MeshDraw& draw : skin) {

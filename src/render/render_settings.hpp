@@ -27,9 +27,15 @@ struct RenderSettings {
   int dilation_texels = 4;  // how far outside a chart the dilation reaches
   // Scale on the blur radii fitted to the skin profile (1 = physically fitted).
   float blur_radius_scale = 1.0f;
-  // Translucent hair shadows (issue: hair) and culling/LOD (issue: early-z) are added here as
-  // the passes that use them land.
+  // Translucent hair shadows: hair cards draw their coloured opacity into the shadow target.
   bool hair_shadows = true;
+  // Texture-space early-z culling: texels of back-facing skin (past a margin) and heads outside
+  // the view frustum get no irradiance or blur work.
+  bool cull = true;
+  // Texels stay in the cull mask while dot(N, V) > -cull_margin, so the blur still has data a
+  // little past the silhouette: 0.05 is ~3 degrees, ~5 mm of a head's curvature, more than the
+  // blur's widest radius (2.9 mm at one pass, kernel multiplier 2 on the ears).
+  float cull_margin = 0.05f;
   // Distance LOD (board presets, src/config/): beyond lod_medium_distance_m the blur runs
   // lod_medium_blur_passes; beyond lod_far_distance_m the previous light map is reused. A level
   // is left only once the camera is lod_hysteresis (a fraction of the threshold) back inside it.

@@ -5,7 +5,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include "gl/program.hpp"
+#include "passes/cull_pass.hpp"
 #include "passes/final_pass.hpp"
+#include "passes/hair_shadow_pass.hpp"
 #include "passes/irradiance_pass.hpp"
 #include "passes/poisson_blur_pass.hpp"
 #include "passes/shadow_pass.hpp"
@@ -77,12 +80,16 @@ Renderer::Renderer(const GlCapabilities& caps, const Scene& scene, const RenderS
     encode_scale_ = 0.25f;  // RGBA8 stores irradiance / 4: headroom to 4x normal incidence
   }
 
-  SceneSummary summary;
+  for (const SceneObject& object : scene.objects) {
+    ++summary_.objects;
+    if (object.role == MeshRole::kSkin) ++summary_.skin_objects;
+    if (object.role == MeshRole::kHair) ++summary_.hair_objects;
+  }
+  // The head is the skin (hair cards and eyes do not move its centre); without skin, everything.
   Bounds skin_bounds;
   bool first = true;
   for (const SceneObject& object : scene.objects) {
-    ++summary.objects;
-    if (object.role == MeshRole::kSkin) ++summary.skin_objects;
+    if (summary_.skin_objects > 0 && object.role != MeshRole::kSkin) continue;
     for (const glm::vec3& p : object.mesh.positions) {
       const glm::vec3 w = glm::vec3(object.model * glm::vec4(p, 1.0f));
       skin_bounds.min = first ? w : glm::min(skin_bounds.min, w);
@@ -90,10 +97,14 @@ Renderer::Renderer(const GlCapabilities& caps, const Scene& scene, const RenderS
       first = false;
     }
   }
-  for (const auto& light : scene.lights) summary.has_shadow_light |= light.casts_shadow;
+  for (const auto& light : scene.lights) summary_.has_shadow_light |= light.casts_shadow;
+  if (first) skin_bounds = Bounds{};
   head_center_ = glm::dvec3(skin_bounds.center());
   head_radius_ = std::max(static_cast<double>(skin_bounds.radius()), 1e-3);
-  plan_ = planFrame(summary, settings);
+  // Targets and passes for the most this scene and these settings can ask of a frame; the
+  // per-frame plans (culling, LOD, reuse) only ever leave work out.
+  plan_ = planResources(summary_, settings);
+  const bool any_blur = plan_.has(PassKind::kBlur);
 
   for (const SceneObject& object : scene.objects) {
     auto gpu = std::make_unique<GpuObject>();
@@ -117,6 +128,7 @@ Renderer::Renderer(const GlCapabilities& caps, const Scene& scene, const RenderS
       gpu->specular_map = uploadImage(*m.specular_map, false, object.mesh.name + " specular map");
       gpu->material.specular_map = &gpu->specular_map;
     }
+    gpu->material.alpha_cutoff = 0.0f;  // glTF OPAQUE ignores alpha; hair blends instead
     if (m.kernel_size_map && object.role == MeshRole::kSkin &&
         plan_.technique == Technique::kTextureSpace) {
       gpu->kernel_size_map =
@@ -126,12 +138,13 @@ Renderer::Renderer(const GlCapabilities& caps, const Scene& scene, const RenderS
     objects_.push_back(std::move(gpu));
   }
 
-  final_pass_ = std::make_unique<FinalPass>(settings.technique);
+  final_pass_ = std::make_unique<FinalPass>();
   final_target_ = RenderTarget(settings.width, settings.height, formats::kRgba8,
                                DepthAttachment::kRenderbuffer24, "final image");
   if (plan_.shadow_map_size > 0) {
     shadow_pass_ = std::make_unique<ShadowPass>();
-    shadow_map_ = DepthTarget(plan_.shadow_map_size, "shadow map");
+    shadow_map_ = DepthTarget(plan_.shadow_map_size, plan_.hair_shadow, "shadow map");
+    if (plan_.hair_shadow) hair_shadow_pass_ = std::make_unique<HairShadowPass>();
   }
   if (plan_.light_map_size > 0) {
     const int size = plan_.light_map_size;
@@ -141,22 +154,81 @@ Renderer::Renderer(const GlCapabilities& caps, const Scene& scene, const RenderS
       light_map_[i] = RenderTarget(size, size, *light_map_format_, DepthAttachment::kNone,
                                    "light map " + std::to_string(i));
     }
-    if (plan_.count(PassKind::kBlur) > 0) {
+    if (settings.cull) {
+      cull_pass_ = std::make_unique<CullPass>();
+      cull_mask_ = DepthBuffer(size, size, "light-map cull mask");
+      for (auto& lm : light_map_) lm.attachSharedDepth(cull_mask_.name());
+    }
+    if (any_blur) {
       blur_pass_ = std::make_unique<PoissonBlurPass>(light_map_format_ == &formats::kRgba16f);
       kernels_ =
           fitBlurKernels(settings.blur_passes, settings.poisson_taps, settings.blur_radius_scale);
+      const int medium = std::min(settings.blur_passes, settings.lod_medium_blur_passes);
+      medium_kernels_ = fitBlurKernels(medium, settings.poisson_taps, settings.blur_radius_scale);
       stretch_map_ = RenderTarget(size, size, formats::kRgba8, DepthAttachment::kNone,
                                   "stretch map", {GL_NEAREST, GL_NEAREST, GL_CLAMP_TO_EDGE});
     }
   }
   prepareDraws();
-  if (stretch_map_) stretch_pass_->run(stretch_map_, skin_draws_);
+  if (stretch_map_) {
+    stretch_pass_->run(stretch_map_, skin_draws_);
+    if (cull_pass_) markDilationRing();
+  }
+  // Skin triangles' UV areas and facing, for the per-frame texel-fraction estimate.
+  for (std::size_t o = 0; o < scene.objects.size(); ++o) {
+    const SceneObject& object = scene.objects[o];
+    if (object.role != MeshRole::kSkin) continue;
+    const Mesh& mesh = object.mesh;
+    const auto& uv = mesh.lightMapUv();
+    for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
+      const std::uint32_t a = mesh.indices[t], b = mesh.indices[t + 1], c = mesh.indices[t + 2];
+      if (a >= uv.size() || b >= uv.size() || c >= uv.size()) continue;
+      const glm::vec2 e1 = uv[b] - uv[a], e2 = uv[c] - uv[a];
+      const double area =
+          0.5 * std::abs(static_cast<double>(e1.x) * e2.y - static_cast<double>(e1.y) * e2.x);
+      glm::vec3 n = mesh.normals.size() == mesh.positions.size()
+                        ? mesh.normals[a] + mesh.normals[b] + mesh.normals[c]
+                        : glm::cross(mesh.positions[b] - mesh.positions[a],
+                                     mesh.positions[c] - mesh.positions[a]);
+      uv_triangles_.push_back(
+          {n, (mesh.positions[a] + mesh.positions[b] + mesh.positions[c]) / 3.0f, area, o});
+      uv_area_total_ += area;
+    }
+  }
+}
+
+// The stretch map's blue channel marks the gutter texels the first blur pass dilates into
+// (Chebyshev distance <= dilation_texels from a chart), so the cull pass can keep them.
+void Renderer::markDilationRing() {
+  const int size = stretch_map_.width();
+  std::vector<std::uint8_t> texels = stretch_map_.readRgba8();
+  const int reach = settings_.dilation ? settings_.dilation_texels : 0;
+  std::vector<float> values(texels.size());
+  for (int y = 0; y < size; ++y) {
+    for (int x = 0; x < size; ++x) {
+      std::uint8_t* t = &texels[(static_cast<std::size_t>(y) * size + x) * 4];
+      t[2] = 0;
+      if (t[3] >= 128 || reach == 0) continue;
+      bool near_chart = false;
+      for (int dy = -reach; dy <= reach && !near_chart; ++dy) {
+        for (int dx = -reach; dx <= reach && !near_chart; ++dx) {
+          const int u = x + dx, v = y + dy;
+          if (u < 0 || v < 0 || u >= size || v >= size) continue;
+          near_chart = texels[(static_cast<std::size_t>(v) * size + u) * 4 + 3] >= 128;
+        }
+      }
+      if (near_chart) t[2] = 255;
+    }
+  }
+  for (std::size_t i = 0; i < texels.size(); ++i) values[i] = texels[i] / 255.0f;
+  stretch_map_.uploadRgbaFloat(values);
 }
 
 Renderer::~Renderer() = default;
 
 void Renderer::setLights(const std::vector<DirectionalLight>& lights) {
   scene_.lights = lights;
+  refresh_forced_ = true;
   prepareDraws();
 }
 
@@ -184,7 +256,10 @@ void Renderer::prepareDraws() {
       shadow = fitShadowProjection(lighting_.direction[i], head_radius_, shadow_map_.size());
     }
   }
-  if (lighting_.shadow_light >= 0) lighting_.shadow_map = &shadow_map_;
+  if (lighting_.shadow_light >= 0) {
+    lighting_.shadow_map = &shadow_map_;
+    lighting_.hair_shadow = shadow_map_.hasHairOpacity();
+  }
 
   const Camera& camera = scene_.camera;
   const glm::dvec3 eye = glm::dvec3(camera.position) - head_center_;
@@ -195,8 +270,10 @@ void Renderer::prepareDraws() {
   const glm::dmat4 projection =
       glm::perspective(glm::radians(static_cast<double>(camera.vertical_fov_deg)), aspect,
                        static_cast<double>(camera.near_m), static_cast<double>(camera.far_m));
+  head_view_projection_ = projection * view;
   all_draws_.clear();
   skin_draws_.clear();
+  hair_draws_.clear();
   for (const auto& object : objects_) {
     MeshDraw draw;
     draw.mesh = &object->mesh;
@@ -211,33 +288,108 @@ void Renderer::prepareDraws() {
     draw.shadow_normal_offset =
         static_cast<float>(1.5 * shadow.texel_m / std::max(model_scale, 1e-12));
     draw.material = object->material;
+    draw.role = object->role;
+    draw.use_light_map = object->role == MeshRole::kSkin && plan_.light_map_size > 0;
     all_draws_.push_back(draw);
     if (object->role == MeshRole::kSkin) skin_draws_.push_back(draw);
+    if (object->role == MeshRole::kHair) hair_draws_.push_back(draw);
   }
+}
+
+FrameView Renderer::viewForThisFrame(double* equivalent_distance) {
+  FrameView view;
+  // Frustum test of the head's bounding sphere (centre at the origin of the head frame)
+  // against the six planes of the camera's clip volume (Gribb & Hartmann).
+  const glm::dmat4& m = head_view_projection_;
+  const glm::dvec4 row0(m[0][0], m[1][0], m[2][0], m[3][0]);
+  const glm::dvec4 row1(m[0][1], m[1][1], m[2][1], m[3][1]);
+  const glm::dvec4 row2(m[0][2], m[1][2], m[2][2], m[3][2]);
+  const glm::dvec4 row3(m[0][3], m[1][3], m[2][3], m[3][3]);
+  for (const glm::dvec4& plane :
+       {row3 + row0, row3 - row0, row3 + row1, row3 - row1, row3 + row2, row3 - row2}) {
+    const double length = glm::length(glm::dvec3(plane));
+    if (length > 0.0 && plane.w / length < -head_radius_) view.head_in_frustum = false;
+  }
+  const double distance = glm::length(glm::dvec3(camera_position_head_));
+  *equivalent_distance = equivalentDistance(distance, head_radius_,
+                                            static_cast<double>(scene_.camera.vertical_fov_deg));
+  view.lod = selectLod(lod_, *equivalent_distance, settings_);
+  view.light_map_valid = light_map_valid_ && light_map_complete_;
+  view.refresh_forced = refresh_forced_;
+  return view;
+}
+
+double Renderer::estimateTexelFraction() const {
+  if (uv_area_total_ <= 0.0) return 0.0;
+  const float margin = settings_.cull_margin;
+  double kept = 0.0;
+  for (const UvTriangle& t : uv_triangles_) {
+    const MeshDraw& draw = all_draws_[t.object];
+    const glm::vec3 n = glm::normalize(draw.normal_matrix * t.normal_object);
+    const glm::vec3 p = glm::vec3(draw.object_to_head * glm::vec4(t.centroid_object, 1.0f));
+    const glm::vec3 v = glm::normalize(camera_position_head_ - p);
+    if (glm::dot(n, v) > -margin) kept += t.uv_area;
+  }
+  return kept / uv_area_total_;
 }
 
 FrameStats Renderer::renderFrame(const std::string& dump_dir) {
   const double start = nowMs();
   FrameStats stats;
   stats.frame = frame_++;
-  int current = 0;
+  const FrameView view = viewForThisFrame(&stats.equivalent_distance_m);
+  plan_ = planFrame(summary_, settings_, view);
+  lod_ = view.lod;
+  stats.lod = plan_.lod;
+  stats.light_map_reused = plan_.light_map_reused;
+  stats.frustum_culled = plan_.frustum_culled;
+  const bool refresh = plan_.has(PassKind::kIrradiance);
+  // A refresh that leads into reuse must be complete: far frames may later be seen from any
+  // side, so the first far frame refreshes without culling.
+  const bool cull = cull_pass_ && refresh && plan_.lod != LodLevel::kFar;
+  const bool clear_mask_only = cull_pass_ && plan_.frustum_culled;
+  if (!refresh) {
+    stats.texel_fraction = 0.0;
+  } else {
+    stats.texel_fraction = cull ? estimateTexelFraction() : 1.0;
+  }
+
+  int current = final_light_map_;
   for (const PlannedPass& pass : plan_.passes) {
+    if (pass.kind == PassKind::kCull && !cull && !clear_mask_only) continue;
     timer_.begin(passName(pass.kind));
     switch (pass.kind) {
       case PassKind::kShadow:
         shadow_pass_->run(shadow_map_, all_draws_);
         break;
+      case PassKind::kHairShadow:
+        hair_shadow_pass_->run(shadow_map_, hair_draws_);
+        break;
+      case PassKind::kCull:
+        if (clear_mask_only) {
+          cull_pass_->run(light_map_[0], {}, nullptr, camera_position_head_, settings_.cull_margin);
+        } else {
+          cull_pass_->run(light_map_[0], skin_draws_,
+                          stretch_map_ ? &stretch_map_.texture() : nullptr, camera_position_head_,
+                          settings_.cull_margin);
+        }
+        break;
       case PassKind::kIrradiance:
-        irradiance_pass_->run(light_map_[0], skin_draws_, lighting_, encode_scale_);
+        // Both light maps start the refresh empty, so no blur tap reads an older frame's texel.
+        light_map_[1].bindForDrawing();
+        glClearColor(0.0f, 0.0f, 0.0f, 0.0f);
+        glClear(GL_COLOR_BUFFER_BIT);
+        irradiance_pass_->run(light_map_[0], skin_draws_, lighting_, encode_scale_, cull);
         current = 0;
         break;
       case PassKind::kBlur: {
         BlurInputs inputs;
         inputs.stretch_map = &stretch_map_.texture();
         inputs.kernel_size_map = kernel_size_map_;
+        const auto& kernels = pass.blur_count == settings_.blur_passes ? kernels_ : medium_kernels_;
         blur_pass_->run(light_map_[current], light_map_[1 - current],
-                        kernels_[static_cast<std::size_t>(pass.blur_index)], inputs,
-                        pass.dilate_texels);
+                        kernels[static_cast<std::size_t>(pass.blur_index)], inputs,
+                        pass.dilate_texels, cull);
         current = 1 - current;
         break;
       }
@@ -256,13 +408,23 @@ FrameStats Renderer::renderFrame(const std::string& dump_dir) {
     if (!dump_dir.empty()) {
       switch (pass.kind) {
         case PassKind::kShadow: {
-          RenderTarget view(shadow_map_.size(), shadow_map_.size(), formats::kRgba8,
-                            DepthAttachment::kNone, "shadow map view");
+          RenderTarget view_target(shadow_map_.size(), shadow_map_.size(), formats::kRgba8,
+                                   DepthAttachment::kNone, "shadow map view");
           if (!view_pass_) view_pass_ = std::make_unique<TextureViewPass>();
-          view_pass_->run(shadow_map_.texture(), view, true, true);
-          dumpStage(dump_dir, "shadow_map.png", view, false);
+          view_pass_->run(shadow_map_.texture(), view_target, true, true);
+          dumpStage(dump_dir, "shadow_map.png", view_target, false);
           break;
         }
+        case PassKind::kHairShadow: {
+          RenderTarget view_target(shadow_map_.size(), shadow_map_.size(), formats::kRgba8,
+                                   DepthAttachment::kNone, "hair opacity view");
+          if (!view_pass_) view_pass_ = std::make_unique<TextureViewPass>();
+          view_pass_->run(shadow_map_.hairOpacity(), view_target, false, false);
+          dumpStage(dump_dir, "hair_shadow.png", view_target, false);
+          break;
+        }
+        case PassKind::kCull:
+          break;
         case PassKind::kIrradiance:
           dumpStage(dump_dir, "lightmap_0_irradiance.png", light_map_[0], true);
           if (stretch_map_) dumpStage(dump_dir, "stretch_map.png", stretch_map_, false);
@@ -278,12 +440,45 @@ FrameStats Renderer::renderFrame(const std::string& dump_dir) {
       }
     }
   }
+  if (refresh) {
+    light_map_valid_ = true;
+    light_map_complete_ = !cull;
+    refresh_forced_ = false;
+  }
   final_light_map_ = current;
   stats.passes = timer_.collect();
   for (const auto& p : stats.passes) stats.gpu_ms += p.ms;
   glFinish();
   stats.cpu_ms = nowMs() - start;
   return stats;
+}
+
+double Renderer::cullMaskCoverage() const {
+  if (!cull_mask_ || !stretch_map_) return 1.0;
+  // Draw white wherever the mask lets a pass through, into a target that shares the mask.
+  RenderTarget probe(light_map_[0].width(), light_map_[0].height(), formats::kRgba8,
+                     DepthAttachment::kNone, "cull mask probe");
+  probe.attachSharedDepth(cull_mask_.name());
+  probe.bindForDrawing();
+  glClearColor(0.0f, 0.0f, 0.0f, 0.0f);
+  glClear(GL_COLOR_BUFFER_BIT);
+  Program white("fullscreen.vert", "cull_mask_view.frag");
+  VertexArrayName empty = genVertexArray();
+  useCullMask(true);
+  white.use();
+  glBindVertexArray(empty.get());
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  glBindVertexArray(0);
+  useCullMask(false);
+  const auto mask = probe.readRgba8();
+  const auto charts = stretch_map_.readRgba8();
+  std::size_t covered = 0, kept = 0;
+  for (std::size_t i = 0; i < mask.size(); i += 4) {
+    if (charts[i + 3] < 128) continue;
+    ++covered;
+    if (mask[i] > 128) ++kept;
+  }
+  return covered ? static_cast<double>(kept) / covered : 0.0;
 }
 
 void Renderer::dumpStage(const std::string& dir, const std::string& name,
@@ -314,6 +509,7 @@ std::vector<float> Renderer::lightMapLinear() const {
 std::size_t Renderer::renderTargetBytes() const {
   std::size_t total = final_target_.bytes();
   if (shadow_map_) total += shadow_map_.bytes();
+  if (cull_mask_) total += cull_mask_.bytes();
   for (const auto& lm : light_map_) {
     if (lm) total += lm.bytes();
   }

@@ -19,6 +19,8 @@
 namespace skin {
 
 class ShadowPass;
+class HairShadowPass;
+class CullPass;
 class IrradiancePass;
 class StretchMapPass;
 class PoissonBlurPass;
@@ -30,6 +32,14 @@ struct FrameStats {
   std::vector<PassTiming> passes;  // in execution order
   double gpu_ms = 0.0;             // sum of the passes
   double cpu_ms = 0.0;             // wall time of renderFrame, glFinish included
+  LodLevel lod = LodLevel::kNear;
+  bool light_map_reused = false;
+  bool frustum_culled = false;
+  // Fraction of the light map's chart texels that survived culling this frame (1 without
+  // culling, 0 when nothing texture-space ran). Estimated on the CPU from the skin triangles'
+  // facing and UV areas; cullMaskCoverage() reads the real mask back.
+  double texel_fraction = 1.0;
+  double equivalent_distance_m = 0.0;
 };
 
 class Renderer {
@@ -48,6 +58,7 @@ class Renderer {
   // v = 0. Empty for the plain technique.
   std::vector<float> lightMapLinear() const;
 
+  // The plan of the last frame (before the first frame: the plan at full quality).
   const FramePlan& plan() const { return plan_; }
   const TextureFormat& lightMapFormat() const { return *light_map_format_; }
   const char* timingMethod() const { return timer_.method(); }
@@ -55,20 +66,39 @@ class Renderer {
   std::size_t renderTargetBytes() const;
   const std::vector<std::string>& warnings() const { return warnings_; }
 
-  // Replaces the scene's lights / camera between frames.
+  // Replaces the scene's lights / camera between frames. New lights force a light-map
+  // refresh on the next frame, whatever the LOD.
   void setLights(const std::vector<DirectionalLight>& lights);
   void setCamera(const Camera& camera);
+  const Camera& camera() const { return scene_.camera; }
+  const std::vector<DirectionalLight>& lights() const { return scene_.lights; }
+
+  // Read-back of the cull mask of the last refresh: the fraction of chart texels it kept
+  // (for tests and --dump-dir; stalls the pipeline).
+  double cullMaskCoverage() const;
+  // World-space centre and radius of the skin, as used for framing, culling and LOD.
+  glm::dvec3 headCenter() const { return head_center_; }
+  double headRadius() const { return head_radius_; }
 
  private:
   struct GpuObject;
   void prepareDraws();
+  FrameView viewForThisFrame(double* equivalent_distance);
+  double estimateTexelFraction() const;
+  void markDilationRing();
   void dumpStage(const std::string& dir, const std::string& name, const RenderTarget& target,
                  bool light_map) const;
 
   GlCapabilities caps_;
   RenderSettings settings_;
   Scene scene_;
+  SceneSummary summary_;
   FramePlan plan_;
+  LodLevel lod_ = LodLevel::kNear;
+  bool light_map_valid_ = false;     // a refresh has completed
+  bool light_map_complete_ = false;  // ... and it was not culled (safe to reuse from any view)
+  bool refresh_forced_ = true;
+  glm::dmat4 head_view_projection_{1.0};
   const TextureFormat* light_map_format_;
   float encode_scale_ = 1.0f;
   glm::dvec3 head_center_{0.0};
@@ -77,10 +107,13 @@ class Renderer {
   std::vector<std::unique_ptr<GpuObject>> objects_;
   std::vector<MeshDraw> all_draws_;
   std::vector<MeshDraw> skin_draws_;
+  std::vector<MeshDraw> hair_draws_;
   Lighting lighting_;
   glm::vec3 camera_position_head_{0.0f};
 
   std::unique_ptr<ShadowPass> shadow_pass_;
+  std::unique_ptr<HairShadowPass> hair_shadow_pass_;
+  std::unique_ptr<CullPass> cull_pass_;
   std::unique_ptr<IrradiancePass> irradiance_pass_;
   std::unique_ptr<StretchMapPass> stretch_pass_;
   std::unique_ptr<PoissonBlurPass> blur_pass_;
@@ -90,6 +123,16 @@ class Renderer {
   DepthTarget shadow_map_;
   RenderTarget light_map_[2];  // ping-pong; [0] receives the irradiance
   RenderTarget stretch_map_;
+  DepthBuffer cull_mask_;                       // shared depth of both light maps
+  std::vector<BlurPassKernel> medium_kernels_;  // for the medium LOD's pass count
+  struct UvTriangle {
+    glm::vec3 normal_object;  // face normal
+    glm::vec3 centroid_object;
+    double uv_area;
+    std::size_t object;
+  };
+  std::vector<UvTriangle> uv_triangles_;  // skin triangles, for the texel-fraction estimate
+  double uv_area_total_ = 0.0;
   RenderTarget final_target_;
   std::vector<BlurPassKernel> kernels_;
   const Texture2D* kernel_size_map_ = nullptr;

@@ -100,6 +100,72 @@ float earWeight(const glm::vec3& d) {
   return side * gaussian(d.y - 0.02f, 0.17f) * gaussian(d.z + 0.06f, 0.14f);
 }
 
+// A fringe of alpha cards hanging from the hairline over the forehead, a few millimetres off
+// the skin: the translucent casters of the hybrid projective shadow method.
+SceneObject makeHairFringe() {
+  SceneObject hair;
+  hair.role = MeshRole::kHair;
+  hair.mesh.name = "hair fringe";
+  hair.material.name = "hair";
+  hair.material.roughness = 0.3f;
+  hair.material.specular_intensity = 0.02f;
+  Mesh& mesh = hair.mesh;
+  constexpr int kCards = 7;
+  constexpr int kRows = 6;  // each card bends along the forehead
+  for (int c = 0; c < kCards; ++c) {
+    const float centre = glm::radians(-42.0f + 84.0f * c / (kCards - 1));
+    const float half_width = glm::radians(8.5f);
+    const auto base = static_cast<std::uint32_t>(mesh.positions.size());
+    for (int r = 0; r <= kRows; ++r) {
+      const float t = static_cast<float>(r) / kRows;
+      const float elevation = glm::radians(40.0f - 22.0f * t);  // hairline down to mid-forehead
+      const float lift = 0.004f + 0.004f * t;  // the tips stand further off the skin
+      for (int side = 0; side < 2; ++side) {
+        const float azimuth = centre + (side ? half_width : -half_width);
+        const glm::vec3 d =
+            glm::normalize(glm::vec3(std::sin(azimuth) * std::cos(elevation), std::sin(elevation),
+                                     std::cos(azimuth) * std::cos(elevation)));
+        mesh.positions.push_back(d * (defaultHeadRadius(d) + lift));
+        mesh.normals.push_back(d);
+        mesh.tangents.push_back({std::cos(azimuth), 0.0f, -std::sin(azimuth), 1.0f});
+        mesh.uv0.push_back({static_cast<float>(side), t});
+      }
+    }
+    for (int r = 0; r < kRows; ++r) {
+      const std::uint32_t a = base + 2 * r;
+      mesh.indices.insert(mesh.indices.end(), {a, a + 1, a + 3, a, a + 3, a + 2});
+    }
+  }
+  // Strands: vertical stripes of varying opacity that thin out towards the tips. Dark brown,
+  // stored sRGB like any albedo.
+  Image strands;
+  strands.width = 64;
+  strands.height = 128;
+  strands.channels = 4;
+  strands.pixels.resize(64 * 128 * 4);
+  for (int y = 0; y < strands.height; ++y) {
+    const float t = (y + 0.5f) / strands.height;
+    for (int x = 0; x < strands.width; ++x) {
+      const float u = (x + 0.5f) / strands.width;
+      // Strands of different lengths: each ends at its own height, so the fringe's lower
+      // edge is ragged instead of cut straight.
+      const float strand = std::floor(u * 40.0f);
+      const float length = 0.65f + 0.35f * (0.5f + 0.5f * std::sin(strand * 12.9898f));
+      const float across = 0.5f + 0.5f * std::cos((u * 40.0f - strand - 0.5f) * 2.0f * 3.14159265f);
+      const float alpha = across * smoothstep(length, length - 0.25f, t) *
+                          smoothstep(0.0f, 0.06f, t) * smoothstep(0.0f, 0.1f, u) *
+                          smoothstep(1.0f, 0.9f, u);
+      std::uint8_t* p = &strands.pixels[(static_cast<std::size_t>(y) * strands.width + x) * 4];
+      p[0] = toByte(linearToSrgb(0.09f));
+      p[1] = toByte(linearToSrgb(0.05f));
+      p[2] = toByte(linearToSrgb(0.03f));
+      p[3] = toByte(alpha * 0.9f);
+    }
+  }
+  hair.material.base_color = std::move(strands);
+  return hair;
+}
+
 }  // namespace
 
 float defaultHeadRadius(const glm::vec3& d) {
@@ -253,16 +319,8 @@ Scene makeDefaultHeadScene(const DefaultHeadOptions& options) {
   material.kernel_size_map = std::move(kernel);
   scene.objects.push_back(std::move(head));
 
-  DirectionalLight key;
-  key.direction = glm::normalize(glm::vec3(-0.55f, 0.45f, 0.70f));
-  key.color = glm::vec3(1.0f, 0.96f, 0.9f);
-  key.intensity = 1.5f;
-  key.casts_shadow = true;
-  DirectionalLight fill;
-  fill.direction = glm::normalize(glm::vec3(0.8f, 0.1f, 0.45f));
-  fill.color = glm::vec3(0.75f, 0.85f, 1.0f);
-  fill.intensity = 0.3f;
-  scene.lights = {key, fill};
+  if (options.hair_fringe) scene.objects.push_back(makeHairFringe());
+  scene.lights = defaultLightRig();
 
   scene.camera.position = {0.0f, 0.01f, 0.62f};
   scene.camera.target = {0.0f, 0.0f, 0.0f};

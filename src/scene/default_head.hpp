@@ -10,6 +10,7 @@ struct DefaultHeadOptions {
   int grid = 48;  // quads per side of each of the six cube-face charts
   int albedo_size = 1024;
   int kernel_map_size = 256;
+  bool hair_fringe = true;  // alpha cards over the forehead: translucent, tinted shadows
 };
 
 // Six charts (the faces of a cube projected onto the head) in a 3x2 atlas with gutters, so UV

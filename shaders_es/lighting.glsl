@@ -1,0 +1,48 @@
+// Shared by irradiance.frag and final.frag (inlined by cmake/embed_shaders.py): the lights, the
+// shading normal and the shadow caster's visibility through opaque and translucent casters.
+const int kMaxLights = 4;
+
+uniform int u_light_count;
+uniform vec3 u_light_direction[kMaxLights];  // head frame, towards the light, unit length
+uniform vec3 u_light_radiance[kMaxLights];   // colour * intensity, linear
+uniform int u_shadow_light;                  // index of the shadow caster, -1 for none
+uniform highp sampler2DShadow u_shadow_map;
+uniform bool u_has_hair_shadow;
+uniform mediump sampler2D u_hair_opacity;    // coloured opacity of hair, RGB, additive
+
+uniform bool u_has_normal_map;
+uniform mediump sampler2D u_normal_map;
+uniform float u_normal_scale;
+
+// The interpolated normal, through the normal map when there is one. A zero or NaN normal
+// must not poison the image: it becomes "facing nothing".
+vec3 shadingNormal(vec3 normal, vec4 tangent, vec2 uv, bool flip) {
+  float len = length(normal);
+  if (!(len > 1e-8)) return vec3(0.0);
+  vec3 n = normal / len;
+  if (flip) n = -n;
+  if (!u_has_normal_map) return n;
+  vec3 t = tangent.xyz - n * dot(n, tangent.xyz);
+  float tlen = length(t);
+  if (!(tlen > 1e-8)) return n;
+  t /= tlen;
+  vec3 b = cross(n, t) * (tangent.w < 0.0 ? -1.0 : 1.0);
+  vec3 m = texture(u_normal_map, uv).xyz * 2.0 - 1.0;
+  m.xy *= u_normal_scale;
+  vec3 mapped = mat3(t, b, n) * m;
+  float mlen = length(mapped);
+  return mlen > 1e-8 ? mapped / mlen : n;
+}
+
+// Light of the shadow caster that reaches this point, per channel: 0 in opaque shadow, else
+// 1 - the hair's coloured opacity in front of it. Outside the shadow map nothing is known to
+// occlude: lit.
+vec3 shadowTransmittance(vec4 shadow_coord) {
+  vec3 coord = shadow_coord.xyz / shadow_coord.w;
+  if (any(lessThan(coord, vec3(0.0))) || any(greaterThan(coord, vec3(1.0)))) return vec3(1.0);
+  vec3 t = vec3(texture(u_shadow_map, coord));
+  if (u_has_hair_shadow) t *= clamp(vec3(1.0) - texture(u_hair_opacity, coord.xy).rgb, 0.0, 1.0);
+  return t;
+}
+
+float luminance(vec3 c) { return dot(c, vec3(0.2126, 0.7152, 0.0722)); }
