@@ -1,0 +1,489 @@
+#include "kiosk_loop.hpp"
+
+#include <sys/stat.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+#include <thread>
+
+#include "config/board_catalog.hpp"
+#include "config/board_config.hpp"
+#include "gl/capabilities.hpp"
+#include "gl/gl.hpp"
+#include "gl/objects.hpp"
+#include "kiosk_display.hpp"
+#include "kiosk_dump.hpp"
+#include "kiosk_pose_script.hpp"
+#include "kiosk_stats.hpp"
+#include "quality_switch.hpp"
+#include "render/camera_rig.hpp"
+#include "scene/input_error.hpp"
+#include "scripted_line_source.hpp"
+
+namespace skin {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+class BadInput : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+RenderSettings settingsFor(const BoardConfig& board, const std::string& preset,
+                           const KioskDisplay& display) {
+  RenderSettings s;
+  applyBoard(board, &s);
+  applyPreset(board.preset(preset), &s);
+  if (display.width() > 0) {  // on a screen, frames are the mode's size
+    s.width = display.width();
+    s.height = display.height();
+  }
+  return s;
+}
+
+std::string fixed(double value, int digits) {
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(digits) << value;
+  return out.str();
+}
+
+// Everything that lives on one GL context; rebuilt whole after a GL error or a reset.
+struct GpuState {
+  std::unique_ptr<KioskDisplay> display;
+  GlCapabilities caps;
+  std::unique_ptr<Renderer> renderer;
+};
+
+class KioskLoop {
+ public:
+  KioskLoop(const KioskOptions& o, const KioskHooks& h, KioskReport* r)
+      : o_(o), h_(h), report_(r) {}
+
+  int run() {
+    try {
+      prepare();
+      bringUp(/*first=*/true);
+    } catch (const BadInput& e) {
+      log(std::string("skinrender: ") + e.what());
+      return 2;
+    } catch (const ConfigError& e) {
+      log(std::string("skinrender: ") + e.what());
+      return 2;
+    } catch (const KmsUnavailableError& e) {
+      log(std::string("skinrender: ") + e.what());
+      return 2;
+    } catch (const PlatformError& e) {
+      for (const auto& line : attempts_) log("skinrender: tried " + line);
+      log(std::string("skinrender: ") + e.what());
+      return 1;
+    } catch (const GlError& e) {
+      log(std::string("skinrender: GL error: ") + e.what());
+      return 1;
+    }
+    const int code = loop();
+    finish();
+    return code;
+  }
+
+ private:
+  void log(const std::string& line) const {
+    if (h_.log) {
+      h_.log(line);
+    } else {
+      std::cerr << line << "\n" << std::flush;
+    }
+  }
+  void warn(const std::string& line) const { log("skinrender: warning: " + line); }
+
+  void prepare() {
+    std::string error;
+    if (!parseOutputChoice(o_.output, &output_, &error)) throw BadInput(error);
+    board_ = resolveBoardConfig(o_.board);
+    if (!o_.quality.empty()) board_.preset(o_.quality);
+    if (!o_.pose_script.empty()) {
+      try {
+        poses_ = loadPoseScript(o_.pose_script);
+      } catch (const std::invalid_argument& e) {
+        throw BadInput(std::string("--pose-script ") + e.what());
+      }
+    }
+    if (o_.dump_every > 0) {
+      struct stat info {};
+      if (stat(o_.dump_dir.c_str(), &info) != 0 && mkdir(o_.dump_dir.c_str(), 0755) != 0) {
+        throw BadInput("--dump-every " + o_.dump_dir + ": cannot create (" + std::strerror(errno) +
+                       ")");
+      }
+      if (stat(o_.dump_dir.c_str(), &info) != 0 || !S_ISDIR(info.st_mode)) {
+        throw BadInput("--dump-every " + o_.dump_dir + ": not a directory");
+      }
+      dumper_ = std::make_unique<FrameDumper>(o_.dump_dir, o_.keep);
+    }
+    scene_ = makeDefaultHeadScene(o_.head);
+    key_light_ = 0;
+    for (std::size_t i = 0; i < scene_.lights.size(); ++i) {
+      if (scene_.lights[i].casts_shadow) {
+        key_light_ = i;
+        break;
+      }
+    }
+    openSwitch();
+  }
+
+  // The preset: --quality, else the switch's position, else the board's default.
+  void openSwitch() {
+    quality_switch_.reset();  // releases the GPIO lines before they are requested again
+    preset_ = board_.default_preset;
+    if (!o_.quality.empty()) {
+      preset_ = board_.preset(o_.quality).name;
+      return;
+    }
+    if (o_.gpio_script.empty() && !board_.quality_switch.enabled) return;
+    std::unique_ptr<GpioLineSource> source;
+    std::int64_t start_ns = 0;
+    if (!o_.gpio_script.empty()) {
+      if (!board_.quality_switch.enabled) {
+        throw BadInput("--gpio-script " + o_.gpio_script + ": board " + board_.name +
+                       " has no quality switch wired");
+      }
+      try {
+        source = loadScriptedLineSource(o_.gpio_script, &switch_clock_);
+      } catch (const std::invalid_argument& e) {
+        throw BadInput(std::string("--gpio-script ") + e.what());
+      }
+    } else {
+      source = makeSystemLineSource();
+      start_ns = monotonicNowNs();
+    }
+    quality_switch_ = std::make_unique<QualitySwitch>(board_, std::move(source), start_ns);
+    for (const auto& w : quality_switch_->takeWarnings()) warn(w);
+    preset_ = quality_switch_->currentPreset();
+  }
+
+  // A context, the board fitted to it, and a renderer at the current preset.
+  void bringUp(bool first) {
+    releaseGpu();
+    attempts_.clear();
+    gpu_.display = openKioskDisplay(output_, o_.platform, &attempts_);
+    gpu_.caps = detectCapabilities(gpu_.display->context());
+    if (first) {
+      log("skinrender: kiosk on " + std::string(gpu_.display->context().platformName()) + " (" +
+          gpu_.display->context().detail() + "), GL_RENDERER " + gpu_.caps.renderer);
+    }
+    fitted_ = board_;
+    GpuLimits limits;
+    limits.max_texture_size = gpu_.caps.max_texture_size;
+    limits.float_render_targets = gpu_.caps.half_float_render_targets;
+    limits.renderer = gpu_.caps.renderer;
+    const auto fit_warnings = fitBoardToLimits(&fitted_, limits);
+    if (first) {
+      for (const auto& w : fit_warnings) warn(w);
+    }
+    buildRenderer();
+    if (first) {
+      log("skinrender: kiosk board " + board_.name + ", preset " + preset_ + ", " +
+          std::to_string(width_) + "x" + std::to_string(height_) + ", target " +
+          std::to_string(board_.target_fps) + " fps, output " + o_.output);
+    }
+  }
+
+  void buildRenderer() {
+    gpu_.renderer.reset();  // the old preset's targets go before the new ones exist
+    const RenderSettings settings = settingsFor(fitted_, preset_, *gpu_.display);
+    width_ = settings.width;
+    height_ = settings.height;
+    gpu_.renderer = std::make_unique<Renderer>(gpu_.caps, scene_, settings);
+    if (!have_base_orbit_) {
+      base_orbit_ = orbitOf(scene_.camera, gpu_.renderer->headCenter());
+      base_light_ =
+          scene_.lights.empty() ? glm::vec3(0, 0, 1) : scene_.lights[key_light_].direction;
+      have_base_orbit_ = true;
+    }
+    last_light_ = glm::vec3(0.0f);  // the new renderer gets the lights on its first frame
+  }
+
+  double motionTimeS(std::int64_t frame) const {
+    if (o_.frame_clock) return static_cast<double>(frame) / std::max(board_.target_fps, 1);
+    return std::chrono::duration<double>(Clock::now() - start_).count();
+  }
+
+  void applyMotion(std::int64_t frame) {
+    Renderer& r = *gpu_.renderer;
+    const double t = motionTimeS(frame);
+    OrbitCamera orbit = base_orbit_;
+    glm::vec3 light = base_light_;
+    if (!poses_.empty()) {
+      const PoseKey pose = samplePoseScript(poses_, t);
+      orbit.orbit_deg = pose.orbit_deg;
+      orbit.elevation_deg = pose.elevation_deg;
+      orbit.distance_m = pose.distance_m;
+      light = lightDirectionFrom(pose.light_azimuth_deg, pose.light_elevation_deg);
+    } else {
+      orbit.orbit_deg += o_.orbit_speed_deg_s * t;
+      const float angle = static_cast<float>(glm::radians(o_.light_speed_deg_s * t));
+      light = glm::vec3(std::cos(angle) * light.x + std::sin(angle) * light.z, light.y,
+                        -std::sin(angle) * light.x + std::cos(angle) * light.z);
+    }
+    r.setCamera(orbitCameraAround(r.headCenter(), r.headRadius(), orbit));
+    // New lights force a light-map refresh, so they are set only when they moved (a still
+    // light keeps the far LOD's reuse).
+    if (!scene_.lights.empty() && glm::length(light - last_light_) > 1e-6f) {
+      std::vector<DirectionalLight> lights = scene_.lights;
+      lights[key_light_].direction = glm::normalize(light);
+      r.setLights(lights);
+      last_light_ = light;
+    }
+  }
+
+  void pollSwitch(std::int64_t frame) {
+    if (!quality_switch_) return;
+    switch_clock_.setMs(static_cast<double>(frame) * 1000.0 / std::max(board_.target_fps, 1));
+    const std::int64_t now = o_.gpio_script.empty() ? monotonicNowNs() : switch_clock_.nowNs();
+    if (auto change = quality_switch_->pollPresetChange(now)) {
+      preset_ = *change;
+      buildRenderer();
+      ++report_->preset_changes;
+      log("skinrender: frame " + std::to_string(frame) + ": quality switch selects preset " +
+          preset_);
+    }
+    for (const auto& w : quality_switch_->takeWarnings()) warn(w);
+  }
+
+  void reloadBoard(std::int64_t frame) {
+    try {
+      BoardConfig fresh = resolveBoardConfig(o_.board);
+      if (!o_.quality.empty()) fresh.preset(o_.quality);
+      board_ = fresh;
+      openSwitch();
+      fitted_ = board_;
+      GpuLimits limits;
+      limits.max_texture_size = gpu_.caps.max_texture_size;
+      limits.float_render_targets = gpu_.caps.half_float_render_targets;
+      limits.renderer = gpu_.caps.renderer;
+      for (const auto& w : fitBoardToLimits(&fitted_, limits)) warn(w);
+      buildRenderer();
+      ++report_->reloads;
+      log("skinrender: frame " + std::to_string(frame) + ": SIGHUP: re-read " + board_.source +
+          ", preset " + preset_);
+    } catch (const ConfigError& e) {
+      warn(std::string("SIGHUP: ") + e.what() + "; keeping the board config in use");
+    } catch (const BadInput& e) {
+      warn(std::string("SIGHUP: ") + e.what() + "; keeping the board config in use");
+    }
+  }
+
+  // A GL error or a lost context: everything on the context goes, a new one comes up.
+  // Returns false once recovery has failed kConsecutiveLimit times in a row.
+  bool recover(std::int64_t frame, const std::string& why) {
+    ++report_->recoveries;
+    ++consecutive_failures_;
+    warn("frame " + std::to_string(frame) + ": " + why +
+         "; rebuilding the context and every GPU resource (recovery " +
+         std::to_string(report_->recoveries) + ")");
+    constexpr int kConsecutiveLimit = 3;
+    while (consecutive_failures_ <= kConsecutiveLimit) {
+      try {
+        bringUp(/*first=*/false);
+        return true;
+      } catch (const std::runtime_error& e) {
+        warn(std::string("recovery failed: ") + e.what());
+        ++consecutive_failures_;
+        std::this_thread::sleep_for(std::chrono::milliseconds(100 * consecutive_failures_));
+      }
+    }
+    log("skinrender: giving up after " + std::to_string(kConsecutiveLimit) +
+        " failed recoveries in a row");
+    return false;
+  }
+
+  // The renderer's objects go while their context is still current, then the context.
+  void releaseGpu() {
+    gpu_.renderer.reset();
+    gpu_.display.reset();
+  }
+
+  bool stopRequested() const { return h_.stop && h_.stop->load(); }
+
+  int loop() {
+    const auto period = std::chrono::duration_cast<Clock::duration>(
+        std::chrono::duration<double>(1.0 / std::max(board_.target_fps, 1)));
+    start_ = Clock::now();
+    auto deadline = start_;
+    auto window_start = start_;
+    double window_motion_start = 0.0;
+    std::int64_t window_frames = 0;
+    std::int64_t frame = 0;
+    while (!stopRequested() && (o_.frames == 0 || frame < o_.frames)) {
+      if (h_.reload && h_.reload->exchange(false)) reloadBoard(frame);
+      const auto frame_start = Clock::now();
+      FrameStats stats;
+      try {
+        pollSwitch(frame);
+        if (h_.before_frame) h_.before_frame(frame);
+        applyMotion(frame);
+        stats = gpu_.renderer->renderFrame();
+        if (const char* reset = graphicsResetStatus()) {
+          throw GlError(std::string("glGetGraphicsResetStatus: ") + reset);
+        }
+        gpu_.display->present(*gpu_.renderer, width_, height_);
+      } catch (const GlError& e) {
+        if (!recover(frame, std::string("GL error: ") + e.what())) return 1;
+        continue;
+      } catch (const PlatformError& e) {
+        if (!recover(frame, e.what())) return 1;
+        continue;
+      }
+      consecutive_failures_ = 0;
+      const double work_ms =
+          std::chrono::duration<double, std::milli>(Clock::now() - frame_start).count();
+      // As kmscube does, the first frame (shader compilation, first use) is not timed.
+      if (frame > 0) {
+        total_.add(work_ms);
+        window_.add(work_ms);
+      }
+      ++window_frames;
+      report_->reused_frames += stats.light_map_reused;
+      report_->lod_frames[static_cast<int>(stats.lod)]++;
+      last_lod_ = stats.lod;
+      if (h_.on_frame) h_.on_frame(frame, *gpu_.renderer, stats);
+      if (dumper_ && frame % o_.dump_every == 0) {
+        const std::string w =
+            dumper_->dump(frame, width_, height_, gpu_.renderer->finalImageRgba8());
+        if (!w.empty()) {
+          warn(w);
+          ++report_->dump_warnings;
+        }
+      }
+      ++frame;
+      report_->frames = frame;
+
+      const auto now = Clock::now();
+      const double window_s = o_.frame_clock
+                                  ? motionTimeS(frame) - window_motion_start
+                                  : std::chrono::duration<double>(now - window_start).count();
+      if (o_.status_every_s > 0.0 && window_s >= o_.status_every_s) {
+        const double wall_s = std::chrono::duration<double>(now - window_start).count();
+        log(statusLine(static_cast<double>(window_frames) / std::max(wall_s, 1e-9), window_));
+        writeStats(static_cast<double>(window_frames) / std::max(wall_s, 1e-9), window_);
+        window_.clear();
+        window_frames = 0;
+        window_start = now;
+        window_motion_start = motionTimeS(frame);
+      }
+      if (o_.pace && !gpu_.display->paced()) {
+        deadline += period;
+        if (deadline < now) deadline = now;  // late: drop the lost time rather than burst
+        std::this_thread::sleep_until(deadline);
+      }
+    }
+    report_->stopped = stopRequested();
+    return 0;
+  }
+
+  std::string statusLine(double fps, const FrameTimeHistogram& h) const {
+    const double reuse = report_->frames ? 100.0 * static_cast<double>(report_->reused_frames) /
+                                               static_cast<double>(report_->frames)
+                                         : 0.0;
+    return "skinrender: kiosk: " + fixed(fps, 1) + " fps, frame p50 " +
+           fixed(h.percentileMs(0.5), 1) + " ms p99 " + fixed(h.percentileMs(0.99), 1) +
+           " ms, preset " + preset_ + ", LOD " + lodName(last_lod_) + ", reuse " + fixed(reuse, 0) +
+           "%, recoveries " + std::to_string(report_->recoveries) + ", frames " +
+           std::to_string(report_->frames);
+  }
+
+  void writeStats(double fps, const FrameTimeHistogram& window) {
+    if (o_.stats_json.empty()) return;
+    nlohmann::json stats = {
+        {"board", board_.name},
+        {"preset", preset_},
+        {"output", o_.output},
+        {"frames", report_->frames},
+        {"uptime_s", std::chrono::duration<double>(Clock::now() - start_).count()},
+        {"fps", fps},
+        {"target_fps", board_.target_fps},
+        {"frame_ms", {{"p50", window.percentileMs(0.5)}, {"p99", window.percentileMs(0.99)}}},
+        {"frame_ms_total", {{"p50", total_.percentileMs(0.5)}, {"p99", total_.percentileMs(0.99)}}},
+        {"lod", lodName(last_lod_)},
+        {"lod_frames",
+         {{"near", report_->lod_frames[0]},
+          {"medium", report_->lod_frames[1]},
+          {"far", report_->lod_frames[2]}}},
+        {"light_map_reused_frames", report_->reused_frames},
+        {"recoveries", report_->recoveries},
+        {"preset_changes", report_->preset_changes},
+        {"dumps",
+         {{"written", dumper_ ? dumper_->written() : 0},
+          {"failed", dumper_ ? dumper_->failed() : 0}}},
+        {"live_gl_objects", liveGlObjects()},
+        {"resident_bytes", residentBytes()},
+        {"gl_renderer", gpu_.caps.renderer},
+    };
+    std::string error;
+    if (!writeFileAtomically(o_.stats_json, stats.dump(2) + "\n", &error)) {
+      if (!stats_warned_) warn("--stats-json " + error + " (warned once)");
+      stats_warned_ = true;
+    } else {
+      stats_warned_ = false;
+    }
+  }
+
+  void finish() {
+    report_->p50_ms = total_.percentileMs(0.5);
+    report_->p99_ms = total_.percentileMs(0.99);
+    report_->preset = preset_;
+    if (dumper_) {
+      report_->dumps_written = dumper_->written();
+      report_->dumps_failed = dumper_->failed();
+    }
+    const double wall_s = std::chrono::duration<double>(Clock::now() - start_).count();
+    log(statusLine(static_cast<double>(report_->frames) / std::max(wall_s, 1e-9), total_) +
+        (report_->stopped ? " (stopped by signal)" : " (frame limit)"));
+    writeStats(static_cast<double>(report_->frames) / std::max(wall_s, 1e-9), total_);
+    releaseGpu();
+    quality_switch_.reset();
+  }
+
+  const KioskOptions& o_;
+  const KioskHooks& h_;
+  KioskReport* report_;
+  OutputChoice output_;
+  BoardConfig board_;
+  BoardConfig fitted_;
+  std::string preset_;
+  std::vector<PoseKey> poses_;
+  std::unique_ptr<FrameDumper> dumper_;
+  Scene scene_;
+  std::size_t key_light_ = 0;
+  SimulatedClock switch_clock_;
+  std::unique_ptr<QualitySwitch> quality_switch_;
+  std::vector<std::string> attempts_;
+  GpuState gpu_;
+  int width_ = 0;  // of the frames the renderer makes
+  int height_ = 0;
+  bool have_base_orbit_ = false;
+  OrbitCamera base_orbit_;
+  glm::vec3 base_light_{0.0f, 0.0f, 1.0f};
+  glm::vec3 last_light_{0.0f};
+  Clock::time_point start_ = Clock::now();
+  FrameTimeHistogram total_;
+  FrameTimeHistogram window_;
+  LodLevel last_lod_ = LodLevel::kNear;
+  int consecutive_failures_ = 0;
+  bool stats_warned_ = false;
+};
+
+}  // namespace
+
+int runKioskLoop(const KioskOptions& options, const KioskHooks& hooks, KioskReport* report) {
+  *report = KioskReport();
+  KioskLoop loop(options, hooks, report);
+  return loop.run();
+}
+
+}  // namespace skin

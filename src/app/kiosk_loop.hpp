@@ -1,0 +1,68 @@
+// The kiosk's frame loop: board + preset + motion -> frames, paced to the board's frame rate,
+// surviving GL errors and context loss by rebuilding the context and every GPU resource.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "gl_context.hpp"
+#include "render/renderer.hpp"
+#include "scene/default_head.hpp"
+
+namespace skin {
+
+struct KioskOptions {
+  std::string board = "generic-mesa";               // shipped name or file; re-read on SIGHUP
+  std::string quality;                              // preset; overrides the quality switch
+  std::string output = "headless";                  // headless | kms[:CONNECTOR[@WxH]]
+  PlatformChoice platform = PlatformChoice::kAuto;  // headless only
+  int dump_every = 0;                               // 0: no dumps
+  std::string dump_dir;
+  int keep = 10;
+  std::int64_t frames = 0;  // 0: until a signal
+  double orbit_speed_deg_s = 3.0;
+  double light_speed_deg_s = 0.0;
+  std::string pose_script;
+  std::string stats_json;
+  double status_every_s = 5.0;
+  std::string gpio_script;
+  bool pace = true;  // headless: sleep to the board's target_fps
+  // Motion, the scripted switch and the status period run on frame time (frame n at
+  // n / target_fps s) instead of the wall clock: reproducible runs (tests, soaks).
+  bool frame_clock = false;
+  DefaultHeadOptions head;
+};
+
+struct KioskHooks {
+  std::function<void(const std::string&)> log;  // status and warning lines; default std::cerr
+  // After each rendered frame (tests: leak and NaN checks).
+  std::function<void(std::int64_t frame, const Renderer&, const FrameStats&)> on_frame;
+  // Before each frame, inside the recovery scope (tests: fault injection by throwing GlError).
+  std::function<void(std::int64_t frame)> before_frame;
+  const std::atomic<bool>* stop = nullptr;  // set: finish the frame and leave
+  std::atomic<bool>* reload = nullptr;      // set: re-read the board at the frame boundary
+};
+
+struct KioskReport {
+  std::int64_t frames = 0;
+  int recoveries = 0;
+  int dump_warnings = 0;
+  std::int64_t dumps_written = 0;
+  std::int64_t dumps_failed = 0;
+  std::int64_t reused_frames = 0;
+  std::int64_t lod_frames[3] = {0, 0, 0};
+  int preset_changes = 0;
+  int reloads = 0;
+  bool stopped = false;  // by the stop flag (a signal), not the frame limit
+  double p50_ms = 0.0;   // whole run, first frame left out (shader compilation)
+  double p99_ms = 0.0;
+  std::string preset;
+};
+
+// Returns the exit code: 0 (stopped or frame limit reached), 1 (GL/platform failure that
+// recovery could not fix), 2 (bad input, including no DRM device for --output kms).
+int runKioskLoop(const KioskOptions& options, const KioskHooks& hooks, KioskReport* report);
+
+}  // namespace skin
