@@ -9,7 +9,7 @@ packages=(
   libegl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri   # EGL + GLES 3, Mesa llvmpipe
   libosmesa6-dev                                        # OSMesa fallback (optional at build)
   libglm-dev libtinygltf-dev nlohmann-json3-dev libstb-dev libcli11-dev
-  libgpiod-dev                                          # libgpiod 1.6, the quality switch
+  libgpiod-dev libdrm-dev libgbm-dev                    # libgpiod 1.6 (switch); KMS/GBM kiosk output
   python3-glad                                          # GL loader generator
   libgtest-dev
 )

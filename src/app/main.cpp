@@ -6,6 +6,7 @@
 #include "bench_command.hpp"
 #include "config/board_catalog.hpp"
 #include "config/board_config.hpp"
+#include "kiosk_command.hpp"
 #include "quality_switch.hpp"
 #include "reference_command.hpp"
 #include "render_command.hpp"
@@ -68,6 +69,11 @@ int main(int argc, char** argv) {
       "bench", "Sweep the settings: frame time and error against the reference, Pareto front");
   skin::addBenchOptions(*bench, &bench_options);
 
+  skin::KioskOptions kiosk_options;
+  CLI::App* kiosk = app.add_subcommand(
+      "kiosk", "Render forever on a board (display or headless), until SIGINT/SIGTERM");
+  skin::addKioskOptions(*kiosk, &kiosk_options);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -87,5 +93,6 @@ int main(int argc, char** argv) {
   if (reference->parsed()) return skin::runReferenceCommand(reference_options);
   if (bench->parsed()) return skin::runBenchCommand(bench_options);
   if (gpio_check->parsed()) return gpioCheck(check_board);
+  if (kiosk->parsed()) return skin::runKioskCommand(kiosk_options);
   return 2;
 }
