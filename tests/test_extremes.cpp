@@ -164,7 +164,9 @@ class ExtremesTest : public test::GlTest {};
 TEST_F(ExtremesTest, TinyLightMapsOfOneTwoAndSixteenTexels) {
   for (int size : {1, 2, 16}) {
     for (int passes : {0, 2}) {
-      const Frame f = render(caps(), smallHead(), smallSettings(size, passes));
+      RenderSettings s = smallSettings(size, passes);
+      s.cull = passes > 0;  // the cull mask and the dilation ring at one texel too
+      const Frame f = render(caps(), smallHead(), s);
       ASSERT_EQ(f.light_map.size(), static_cast<std::size_t>(size) * size * 4);
       EXPECT_TRUE(allFinite(f.light_map)) << size;
       EXPECT_TRUE(saneImage(f.image)) << size;
@@ -392,6 +394,21 @@ TEST_F(ExtremesTest, PoissonRadiusLargerThanTheLightMapStaysFiniteAndInRange) {
   ASSERT_TRUE(allFinite(wide.light_map));
   EXPECT_TRUE(saneImage(wide.image));
   EXPECT_TRUE(withinRange(wide, stats(none), 2e-3f));
+  // How much blur is left: where every tap but the centre leaves the map or lands on a gutter,
+  // coverage normalisation returns the centre texel, i.e. no blur at all.
+  const Frame fitted = render(caps(), smallHead(), smallSettings(64, 1));
+  auto change = [&](const Frame& f) {
+    double sum = 0;
+    int n = 0;
+    for (std::size_t i = 0; i < f.light_map.size(); i += 4) {
+      if (!(none.light_map[i + 3] > 0.5f)) continue;
+      sum += std::abs(f.light_map[i] - none.light_map[i]);
+      ++n;
+    }
+    return sum / n;
+  };
+  std::printf("[extremes] blur scale 100: mean change of red by the blur %.4f (scale 1: %.4f)\n",
+              change(wide), change(fitted));
   // A constant stays constant however wide the disc: the weights are normalised by coverage.
   const Frame quad = render(caps(), quadScene(0.02f, test::light({0, 0, 1}, 1.0f)), s);
   ASSERT_TRUE(allFinite(quad.light_map));
@@ -769,6 +786,26 @@ TEST_F(ExtremesTest, CameraAtTheHeadCentreLookingOutSeesBackground) {
     ASSERT_TRUE(allFinite(r.lightMapLinear()));
     EXPECT_TRUE(saneImage(r.finalImageRgba8()));
     EXPECT_EQ(backgroundDiffering(r.finalImageRgba8()), 0);
+  }
+}
+
+TEST_F(ExtremesTest, DegenerateCameraFramesAreBackgroundNotGarbage) {
+  // A camera on its own target, and one whose up vector is its view direction: no view
+  // matrix exists (glm::lookAt gives NaN). Nothing may be drawn from NaN clip coordinates.
+  for (bool cull : {false, true}) {
+    RenderSettings s = smallSettings(64, 2);
+    s.cull = cull;
+    Renderer r(caps(), smallHead(), s);
+    Camera on_target = r.camera();
+    on_target.target = on_target.position;
+    Camera up_along_view = r.camera();
+    up_along_view.up = glm::normalize(up_along_view.target - up_along_view.position);
+    for (const Camera& c : {on_target, up_along_view}) {
+      r.setCamera(c);
+      r.renderFrame();
+      ASSERT_TRUE(allFinite(r.lightMapLinear()));
+      EXPECT_TRUE(saneImage(r.finalImageRgba8()));
+    }
   }
 }
 

@@ -229,5 +229,34 @@ TEST(Fp16Model, MediumpWeightsKeepTheFittedVariance) {
   }
 }
 
+// Outside the blur, the same rounding shows one more place that needs highp: final.frag's
+// Beckmann term exp((c2 - 1) / (c2 m^2)) / (pi m^2 c2^2) with c2 = (N.H)^2. Its guard lets
+// N.H down to 1e-4; in fp16 c2^2 underflows to 0 below N.H ~ 0.017 (~0.11 where denormals
+// flush), and the term is 0 / 0 = NaN. In fp32 it is a clean 0. Keep it highp (it is), or
+// guard N.H > 0.15 before any mediump version.
+TEST(Fp16Model, BeckmannSpecularIsNanInMediumpAtSmallNDotH) {
+  auto beckmann = [](const Arithmetic& a, float n_dot_h, float m) {
+    const float c2 = a(n_dot_h * n_dot_h);
+    const float m2 = a(m * m);
+    const float e = a(std::exp(a(a(c2 - 1.0f) / a(c2 * m2))));
+    return a(e / a(a(3.14159265f * m2) * a(c2 * c2)));
+  };
+  float last_nan = 0.0f, last_nan_ftz = 0.0f;
+  for (float n_dot_h = 1e-4f; n_dot_h <= 1.0f; n_dot_h += 1e-4f) {
+    ASSERT_TRUE(std::isfinite(beckmann(kHighp, n_dot_h, 0.35f))) << n_dot_h;
+    if (std::isnan(beckmann(kMediump, n_dot_h, 0.35f))) last_nan = n_dot_h;
+    if (std::isnan(beckmann(kMediumpFtz, n_dot_h, 0.35f))) last_nan_ftz = n_dot_h;
+  }
+  std::printf(
+      "[fp16] Beckmann (m = 0.35) is NaN in mediump for N.H up to %.4f (%.4f with "
+      "denormals flushed)\n",
+      last_nan, last_nan_ftz);
+  EXPECT_GT(last_nan, 0.01f);
+  EXPECT_GT(last_nan_ftz, 0.05f);
+  EXPECT_LT(last_nan_ftz, 0.15f);
+  EXPECT_NEAR(beckmann(kMediump, 0.95f, 0.35f), beckmann(kHighp, 0.95f, 0.35f),
+              0.01f * beckmann(kHighp, 0.95f, 0.35f));
+}
+
 }  // namespace
 }  // namespace skin
