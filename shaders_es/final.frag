@@ -25,6 +25,9 @@ uniform bool u_use_light_map;
 uniform highp sampler2D u_light_map;
 uniform float u_light_map_decode;  // 1 / the irradiance pass's encode scale
 uniform float u_exposure;
+uniform bool u_preintegrated;      // skin with technique preintegrated
+uniform mediump sampler2D u_preintegrated_lut;  // u = N.L * 0.5 + 0.5, v = curvature
+uniform vec2 u_lut_curvature_range;             // 1/mm at v = 0 and v = 1
 uniform bool u_alpha_blend;        // hair: output the albedo's alpha for blending
 uniform float u_alpha_cutoff;
 
@@ -110,10 +113,22 @@ void main() {
     }
   } else {
     if (u_shadow_light >= 0) key_visibility = shadowTransmittance(v_shadow_coord);
+    // Pre-integrated skin: curvature 1/r from how fast the normal turns per millimetre of
+    // surface across the pixel (Penner & Borshukov), then the profile's ring integral.
+    float lut_v = 0.0;
+    if (u_preintegrated) {
+      float curvature = length(fwidth(n)) / max(length(fwidth(v_position_head * 1000.0)), 1e-6);
+      lut_v = clamp((curvature - u_lut_curvature_range.x) /
+                        (u_lut_curvature_range.y - u_lut_curvature_range.x), 0.0, 1.0);
+    }
     for (int i = 0; i < kMaxLights; ++i) {
       if (i >= u_light_count) break;
       vec3 visibility = (i == u_shadow_light) ? key_visibility : vec3(1.0);
-      irradiance += u_light_radiance[i] * visibility * max(dot(n, u_light_direction[i]), 0.0);
+      float n_dot_l = dot(n, u_light_direction[i]);
+      vec3 diffuse = u_preintegrated
+                         ? texture(u_preintegrated_lut, vec2(n_dot_l * 0.5 + 0.5, lut_v)).rgb
+                         : vec3(max(n_dot_l, 0.0));
+      irradiance += u_light_radiance[i] * visibility * diffuse;
     }
   }
 

@@ -130,6 +130,30 @@ TEST_F(WholeFrameTest, PlainTechniqueNeedsNoLightMap) {
   EXPECT_TRUE(renderer.lightMapLinear().empty());
 }
 
+TEST_F(WholeFrameTest, PreintegratedScattersRedPastTheTerminatorWithoutALightMap) {
+  RenderSettings s = smallSettings(4);
+  s.technique = Technique::kPlain;
+  Renderer plain(caps(), makeDefaultHeadScene({24, 128, 64, false}), s);
+  s.technique = Technique::kPreintegrated;
+  Renderer pre(caps(), makeDefaultHeadScene({24, 128, 64, false}), s);
+  const FrameStats stats = pre.renderFrame();
+  plain.renderFrame();
+  for (const auto& p : stats.passes) EXPECT_TRUE(p.pass == "shadow" || p.pass == "final") << p.pass;
+  EXPECT_TRUE(pre.lightMapLinear().empty());
+  const auto a = plain.finalImageRgba8();
+  const auto b = pre.finalImageRgba8();
+  // The ring integral returns light past N.L = 0, more for red than for blue (the profile's
+  // red is widest), and never more than Lambert gives on the lit side: the red excess sits
+  // where plain is dark.
+  double red_gain = 0, blue_gain = 0;
+  for (std::size_t i = 0; i < a.size(); i += 4) {
+    red_gain += b[i] - a[i];
+    blue_gain += b[i + 2] - a[i + 2];
+  }
+  EXPECT_GT(red_gain, 0.0);
+  EXPECT_GT(red_gain, blue_gain);
+}
+
 TEST_F(WholeFrameTest, Rgba8LightMapGivesNearlyTheSameImage) {
   RenderSettings s = smallSettings(2);
   Renderer half(caps(), makeDefaultHeadScene({16, 64, 32}), s);

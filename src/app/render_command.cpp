@@ -70,7 +70,9 @@ void addRenderOptions(CLI::App& command, RenderOptions* o) {
       {"egl", PlatformChoice::kEgl},
       {"osmesa", PlatformChoice::kOsMesa}};
   static const std::map<std::string, Technique> kTechniques = {
-      {"texture-space", Technique::kTextureSpace}, {"plain", Technique::kPlain}};
+      {"texture-space", Technique::kTextureSpace},
+      {"plain", Technique::kPlain},
+      {"preintegrated", Technique::kPreintegrated}};
   static const std::map<std::string, LightMapFormatPreference> kFormats = {
       {"auto", LightMapFormatPreference::kAuto},
       {"rgba16f", LightMapFormatPreference::kRgba16f},

@@ -36,6 +36,10 @@ void FinalPass::run(const RenderTarget& target, const std::vector<MeshDraw>& obj
   program_.set("u_light_map", unit::kLightMap);
   program_.set("u_light_map_decode", inputs.light_map_decode);
   if (inputs.light_map) inputs.light_map->bind(unit::kLightMap);
+  program_.set("u_preintegrated_lut", unit::kPreintegratedLut);
+  program_.set("u_lut_curvature_range", inputs.lut_curvature_range_per_mm);
+  if (inputs.preintegrated_lut) inputs.preintegrated_lut->bind(unit::kPreintegratedLut);
+  preintegrated_ = inputs.preintegrated_lut != nullptr;
   program_.set("u_albedo", unit::kAlbedo);
   program_.set("u_specular_map", unit::kSpecularMap);
   program_.set("u_alpha_blend", 0);
@@ -65,6 +69,7 @@ void FinalPass::draw(const MeshDraw& d) const {
   setMeshUniforms(program_, d);
   program_.set("u_object_to_clip", d.object_to_clip);
   program_.set("u_use_light_map", d.use_light_map ? 1 : 0);
+  program_.set("u_preintegrated", preintegrated_ && d.role == MeshRole::kSkin ? 1 : 0);
   const MaterialTextures& m = d.material;
   program_.set("u_base_color", m.base_color);
   program_.set("u_has_albedo", m.albedo ? 1 : 0);

@@ -13,6 +13,10 @@ struct FinalInputs {
   glm::vec3 camera_position_head{0.0f};
   glm::vec3 background{0.02f, 0.02f, 0.025f};  // linear
   float exposure = 1.0f;
+  // Pre-integrated skin (technique preintegrated): skin draws look their diffuse up here by
+  // (N.L, curvature in 1/mm over [min, max]).
+  const Texture2D* preintegrated_lut = nullptr;
+  glm::vec2 lut_curvature_range_per_mm{0.0f, 1.0f};
 };
 
 class FinalPass {
@@ -26,6 +30,7 @@ class FinalPass {
  private:
   void draw(const MeshDraw& draw) const;
   Program program_;
+  mutable bool preintegrated_ = false;  // set per run()
 };
 
 }  // namespace skin

@@ -27,6 +27,7 @@ inline constexpr int kKernelSize = 5;
 inline constexpr int kStretch = 6;
 inline constexpr int kSource = 7;
 inline constexpr int kHairOpacity = 8;
+inline constexpr int kPreintegratedLut = 9;
 }  // namespace unit
 
 struct MaterialTextures {

@@ -8,6 +8,8 @@ const char* techniqueName(Technique t) {
       return "texture-space";
     case Technique::kPlain:
       return "plain";
+    case Technique::kPreintegrated:
+      return "preintegrated";
   }
   return "?";
 }
@@ -17,6 +19,8 @@ bool parseTechnique(const std::string& text, Technique* out) {
     *out = Technique::kTextureSpace;
   } else if (text == "plain") {
     *out = Technique::kPlain;
+  } else if (text == "preintegrated") {
+    *out = Technique::kPreintegrated;
   } else {
     return false;
   }

@@ -6,7 +6,10 @@
 
 namespace skin {
 
-enum class Technique { kTextureSpace, kPlain };
+// texture-space: light map + Poisson blur (the product). plain: direct Lambert, no subsurface
+// scattering. preintegrated: Penner & Borshukov's lookup of the same skin profile over
+// (N.L, curvature), no light map. All three share the final pass and its specular.
+enum class Technique { kTextureSpace, kPlain, kPreintegrated };
 enum class LightMapFormatPreference { kAuto, kRgba16f, kRgba8 };
 
 const char* techniqueName(Technique t);

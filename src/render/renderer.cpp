@@ -11,6 +11,7 @@
 #include "passes/hair_shadow_pass.hpp"
 #include "passes/irradiance_pass.hpp"
 #include "passes/poisson_blur_pass.hpp"
+#include "passes/preintegrated_lut.hpp"
 #include "passes/shadow_pass.hpp"
 #include "passes/stretch_map_pass.hpp"
 #include "passes/texture_view_pass.hpp"
@@ -139,6 +140,15 @@ Renderer::Renderer(const GlCapabilities& caps, const Scene& scene, const RenderS
   }
 
   final_pass_ = std::make_unique<FinalPass>();
+  if (settings.technique == Technique::kPreintegrated) {
+    // Built at start-up from the same six Gaussians the blur is fitted to.
+    const PreintegratedLut lut = buildPreintegratedLut();
+    const std::vector<std::uint8_t> texels = lut.toRgba8();
+    preintegrated_lut_ = Texture2D(lut.width, lut.height, formats::kRgba8, texels.data(),
+                                   {GL_LINEAR, GL_LINEAR, GL_CLAMP_TO_EDGE}, "pre-integrated LUT");
+    lut_curvature_range_ = glm::vec2(static_cast<float>(lut.min_curvature_per_mm),
+                                     static_cast<float>(lut.max_curvature_per_mm));
+  }
   final_target_ = RenderTarget(settings.width, settings.height, formats::kRgba8,
                                DepthAttachment::kRenderbuffer24, "final image");
   if (plan_.shadow_map_size > 0) {
@@ -400,6 +410,10 @@ FrameStats Renderer::renderFrame(const std::string& dump_dir) {
           inputs.light_map_decode = 1.0f / encode_scale_;
         }
         inputs.camera_position_head = camera_position_head_;
+        if (preintegrated_lut_) {
+          inputs.preintegrated_lut = &preintegrated_lut_;
+          inputs.lut_curvature_range_per_mm = lut_curvature_range_;
+        }
         final_pass_->run(final_target_, all_draws_, lighting_, inputs);
         break;
       }

@@ -136,6 +136,8 @@ class Renderer {
   RenderTarget final_target_;
   std::vector<BlurPassKernel> kernels_;
   const Texture2D* kernel_size_map_ = nullptr;
+  Texture2D preintegrated_lut_;
+  glm::vec2 lut_curvature_range_{0.0f, 1.0f};
   int final_light_map_ = 0;  // which of light_map_ the final pass sampled
   PassTimer timer_;
   int frame_ = 0;
