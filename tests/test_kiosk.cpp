@@ -1,0 +1,446 @@
+// The kiosk loop: what a board running for months needs. Pose keys interpolate linearly; a
+// soak with preset switches and LOD crossings grows neither GL objects nor resident memory;
+// an unwritable dump directory costs one warning and no frames; SIGTERM ends the loop after
+// the frame with everything released.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/mount.h>
+#include <sys/stat.h>
+#include <unistd.h>
+#include <nlohmann/json.hpp>
+
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#define STB_IMAGE_STATIC
+#define STB_IMAGE_IMPLEMENTATION
+#include <stb_image.h>
+
+#include "gl/objects.hpp"
+#include "kiosk_dump.hpp"
+#include "kiosk_loop.hpp"
+#include "kiosk_pose_script.hpp"
+#include "kiosk_signals.hpp"
+#include "kiosk_stats.hpp"
+
+namespace fs = std::filesystem;
+
+namespace skin {
+namespace {
+
+// --- Pose script (no GL) -----------------------------------------------------------------
+
+TEST(PoseScript, InterpolatesLinearlyBetweenKeysAndRepeats) {
+  const auto keys = parsePoseScript(
+      "# t orbit elev dist light_az light_el\n"
+      "0  0   0  0.6  0  10\n"
+      "10 90  20 1.6  40 30   # a comment\n"
+      "20 180 0  0.6  80 10\n",
+      "test");
+  ASSERT_EQ(keys.size(), 3u);
+  const PoseKey mid = samplePoseScript(keys, 5.0);
+  EXPECT_DOUBLE_EQ(mid.orbit_deg, 45.0);
+  EXPECT_DOUBLE_EQ(mid.elevation_deg, 10.0);
+  EXPECT_DOUBLE_EQ(mid.distance_m, 1.1);
+  EXPECT_DOUBLE_EQ(mid.light_azimuth_deg, 20.0);
+  EXPECT_DOUBLE_EQ(mid.light_elevation_deg, 20.0);
+  EXPECT_DOUBLE_EQ(samplePoseScript(keys, 10.0).orbit_deg, 90.0);  // exactly on a key
+  EXPECT_DOUBLE_EQ(samplePoseScript(keys, 15.0).orbit_deg, 135.0);
+  EXPECT_DOUBLE_EQ(samplePoseScript(keys, 25.0).orbit_deg, 45.0);  // the script repeats
+}
+
+TEST(PoseScript, OneKeyHoldsStill) {
+  const auto keys = parsePoseScript("0 30 5 2.0 0 0\n", "test");
+  EXPECT_DOUBLE_EQ(samplePoseScript(keys, 123.0).orbit_deg, 30.0);
+  EXPECT_DOUBLE_EQ(samplePoseScript(keys, 123.0).distance_m, 2.0);
+}
+
+TEST(PoseScript, RejectsMalformedScriptsNamingTheLine) {
+  auto error = [](const std::string& text) {
+    try {
+      parsePoseScript(text, "poses.txt");
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(error("0 0 0 0.6 0\n").rfind("poses.txt:1: expected", 0), 0u);
+  EXPECT_NE(error("0 0 0 0.6 0 0\n5 0 0 0.6 0 0\n5 0 0 0.6 0 0\n").find(":3: time"),
+            std::string::npos);
+  EXPECT_NE(error("1 0 0 0.6 0 0\n").find("first key must be at time 0"), std::string::npos);
+  EXPECT_NE(error("0 0 0 -1 0 0\n").find("distance_m"), std::string::npos);
+  EXPECT_NE(error("# only a comment\n").find("no pose keys"), std::string::npos);
+}
+
+TEST(PoseScript, LightDirectionAtZeroAzimuthFacesPlusZ) {
+  const glm::vec3 d = lightDirectionFrom(0.0, 0.0);
+  EXPECT_NEAR(d.z, 1.0f, 1e-6f);
+  const glm::vec3 side = lightDirectionFrom(90.0, 0.0);
+  EXPECT_NEAR(side.x, 1.0f, 1e-6f);
+}
+
+TEST(FrameTimeHistogram, PercentilesAreBinUpperEdges) {
+  FrameTimeHistogram h;
+  for (int i = 1; i <= 100; ++i) h.add(i * 1.0 - 0.05);  // 0.95, 1.95, ... 99.95 ms
+  EXPECT_NEAR(h.percentileMs(0.5), 50.0, 1e-9);
+  EXPECT_NEAR(h.percentileMs(0.99), 99.0, 1e-9);
+  h.clear();
+  EXPECT_EQ(h.percentileMs(0.5), 0.0);
+}
+
+// --- The headless loop (GL) ----------------------------------------------------------------
+
+PlatformChoice testPlatform() {
+  PlatformChoice choice = PlatformChoice::kEgl;
+  const char* requested = std::getenv("SKIN_TEST_PLATFORM");
+  if (requested) parsePlatformChoice(requested, &choice);
+  return choice;
+}
+
+class KioskTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (testPlatform() == PlatformChoice::kOsMesa && !osmesaAvailable()) {
+      GTEST_SKIP() << "this build has no OSMesa platform";
+    }
+    dir_ = fs::temp_directory_path() /
+           ("skin-kiosk-" + std::to_string(getpid()) + "-" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    writeBoard();
+  }
+  void TearDown() override {
+    if (!dir_.empty()) fs::remove_all(dir_);
+  }
+
+  // generic-mesa at a size llvmpipe runs in a few ms: 96x64, 64-texel light maps, and
+  // a two-line switch whose four positions select low, medium, high, medium.
+  void writeBoard() {
+    std::ifstream in(std::string(SKIN_SOURCE_DIR) + "/board_configs/generic-mesa.json");
+    nlohmann::json board = nlohmann::json::parse(in);
+    board["name"] = "kiosk-test";
+    board["output"] = {{"width", 96}, {"height", 64}};
+    auto& p = board["presets"];
+    p["low"]["light_map_size"] = 64;
+    p["low"]["shadow_map_size"] = 64;
+    p["low"]["poisson_taps"] = 4;
+    p["medium"]["light_map_size"] = 64;
+    p["medium"]["shadow_map_size"] = 128;
+    p["medium"]["blur_passes"] = 1;
+    p["medium"]["poisson_taps"] = 6;
+    p["high"]["light_map_size"] = 64;
+    p["high"]["shadow_map_size"] = 128;
+    p["high"]["blur_passes"] = 2;
+    p["high"]["poisson_taps"] = 8;
+    p["high"]["lod"]["medium_distance_m"] = 1.5;
+    p["high"]["lod"]["far_distance_m"] = 4.0;
+    p["high"]["lod"]["medium_blur_passes"] = 1;
+    board["quality_switch"]["enabled"] = true;
+    board["quality_switch"]["lines"] = {17, 18};
+    board["quality_switch"]["positions"] = {"low", "medium", "high", "medium"};
+    std::ofstream((dir_ / "board.json").string()) << board.dump(2);
+  }
+
+  // Every 100 frames (at 30 fps) the switch moves to the next position: 0, 1, 2, 3, 0, ...
+  std::string writeSwitchScript(int frames) {
+    std::ofstream out((dir_ / "switch.txt").string());
+    out << "initial 0\n";
+    unsigned levels = 0;
+    for (int block = 1; block * 100 < frames; ++block) {
+      const unsigned next = static_cast<unsigned>(block % 4);
+      const double ms = block * 100 * 1000.0 / 30.0 + 1.0;
+      for (unsigned bit = 0; bit < 2; ++bit) {
+        if (((levels ^ next) >> bit) & 1u)
+          out << ms << " " << bit << " " << ((next >> bit) & 1u) << "\n";
+      }
+      levels = next;
+    }
+    return (dir_ / "switch.txt").string();
+  }
+
+  // The camera goes out to 12 m and back every 20 s: near -> medium (1.5 m) -> far (4 m) -> back.
+  std::string writePoseScript() {
+    std::ofstream out((dir_ / "poses.txt").string());
+    out << "0 0 0 0.6 30 20\n10 180 10 12.0 30 20\n20 360 0 0.6 30 20\n";
+    return (dir_ / "poses.txt").string();
+  }
+
+  KioskOptions smallKiosk() {
+    KioskOptions o;
+    o.board = (dir_ / "board.json").string();
+    o.platform = testPlatform();
+    o.pace = false;
+    o.frame_clock = true;
+    o.status_every_s = 0.0;
+    o.head = {8, 64, 32, true};
+    return o;
+  }
+
+  fs::path dir_;
+};
+
+bool validPng(const fs::path& path, int* w, int* h) {
+  int channels = 0;
+  unsigned char* pixels = stbi_load(path.c_str(), w, h, &channels, 4);
+  if (pixels == nullptr) return false;
+  stbi_image_free(pixels);
+  return true;
+}
+
+TEST_F(KioskTest, SoakGrowsNeitherGlObjectsNorResidentMemory) {
+  const int kFrames = [] {
+    const char* n = std::getenv("SKIN_KIOSK_SOAK_FRAMES");
+    return n ? std::atoi(n) : 3000;
+  }();
+  // Both points: a "medium" block of the switch script, the same phase of the 20 s pose loop,
+  // and no read-back since the renderer was rebuilt (read-backs create their pass lazily).
+  const int kWarm = 350, kEnd = 350 + 2400 * ((kFrames - 400) / 2400);
+  KioskOptions o = smallKiosk();
+  o.frames = kFrames;
+  o.gpio_script = writeSwitchScript(kFrames);
+  o.pose_script = writePoseScript();
+  const int baseline = liveGlObjects();
+  std::size_t rss_warm = 0, rss_end = 0;
+  int gl_warm = 0, gl_end = 0;
+  int bad_frames = 0;
+  KioskHooks hooks;
+  std::vector<std::string> lines;
+  hooks.log = [&](const std::string& line) { lines.push_back(line); };
+  hooks.on_frame = [&](std::int64_t f, const Renderer& r, const FrameStats& stats) {
+    if (f == kWarm) {
+      rss_warm = residentBytes();
+      gl_warm = liveGlObjects();
+    }
+    if (f == kEnd) {
+      rss_end = residentBytes();
+      gl_end = liveGlObjects();
+    }
+    if (!std::isfinite(stats.gpu_ms) || !std::isfinite(stats.cpu_ms)) ++bad_frames;
+    if (f % 100 == 50) {
+      for (float v : r.lightMapLinear()) {
+        if (!std::isfinite(v)) {
+          ++bad_frames;
+          break;
+        }
+      }
+      const auto image = r.finalImageRgba8();
+      std::size_t lit = 0;
+      for (std::size_t i = 0; i < image.size(); i += 4)
+        lit += image[i] + image[i + 1] + image[i + 2] > 0;
+      if (lit == 0) ++bad_frames;  // an all-black frame: the head vanished
+    }
+  };
+  KioskReport report;
+  ASSERT_EQ(runKioskLoop(o, hooks, &report), 0);
+  EXPECT_EQ(report.frames, kFrames);
+  EXPECT_EQ(bad_frames, 0);
+  EXPECT_GE(report.preset_changes, kFrames / 100 - 1);
+  EXPECT_GT(report.lod_frames[0], 0);
+  EXPECT_GT(report.lod_frames[1], 0);
+  EXPECT_GT(report.lod_frames[2], 0);
+  EXPECT_GT(report.reused_frames, 0);
+  EXPECT_EQ(report.recoveries, 0);
+  EXPECT_EQ(gl_end, gl_warm);
+  EXPECT_EQ(liveGlObjects(), baseline);
+  // Measured here: +2.9 MiB at 3000 frames and +2.4 MiB at 6000 (a plateau of allocator and
+  // llvmpipe caches, not a slope); a leak of 1.6 KiB per frame would pass 4 MiB by frame 2750.
+  const double growth_mib =
+      (static_cast<double>(rss_end) - static_cast<double>(rss_warm)) / 1048576.0;
+  EXPECT_LT(growth_mib, 4.0);
+  std::printf(
+      "soak: %d frames, preset changes %d, LOD frames near/medium/far %lld/%lld/%lld, "
+      "reused %lld; RSS warm-up (frame %d) %.1f MiB, end (frame %d) %.1f MiB; live GL "
+      "objects %d and %d, after the loop %d (baseline %d); frame p50 %.1f ms p99 %.1f ms\n",
+      kFrames, report.preset_changes, static_cast<long long>(report.lod_frames[0]),
+      static_cast<long long>(report.lod_frames[1]), static_cast<long long>(report.lod_frames[2]),
+      static_cast<long long>(report.reused_frames), kWarm, rss_warm / 1048576.0, kEnd,
+      rss_end / 1048576.0, gl_warm, gl_end, liveGlObjects(), baseline, report.p50_ms,
+      report.p99_ms);
+}
+
+int dumpWarnings(const std::vector<std::string>& lines) {
+  int n = 0;
+  for (const auto& l : lines) n += l.find("--dump-every") != std::string::npos;
+  return n;
+}
+
+// As root, chmod 0555 does not stop writes: the directory is a symlink that is swapped for a
+// link to a regular file mid-run (ENOTDIR for every write), the way a consumer that replaces
+// the path would break it.
+TEST_F(KioskTest, DumpDirectoryReplacedMidRunWarnsOnceAndKeepsRendering) {
+  fs::create_directories(dir_ / "frames");
+  std::ofstream((dir_ / "not-a-dir").string()) << "x";
+  fs::create_directory_symlink(dir_ / "frames", dir_ / "dump");
+  KioskOptions o = smallKiosk();
+  o.quality = "low";
+  o.frames = 30;
+  o.dump_every = 1;
+  o.dump_dir = (dir_ / "dump").string();
+  o.keep = 100;
+  KioskHooks hooks;
+  std::vector<std::string> lines;
+  hooks.log = [&](const std::string& line) { lines.push_back(line); };
+  hooks.before_frame = [&](std::int64_t f) {
+    if (f == 10) {
+      fs::create_symlink(dir_ / "not-a-dir", dir_ / "dump.new");
+      fs::rename(dir_ / "dump.new", dir_ / "dump");
+    }
+  };
+  KioskReport report;
+  ASSERT_EQ(runKioskLoop(o, hooks, &report), 0);
+  EXPECT_EQ(report.frames, 30);
+  EXPECT_EQ(dumpWarnings(lines), 1);
+  EXPECT_EQ(report.dump_warnings, 1);
+  EXPECT_EQ(report.dumps_written, 10);
+  EXPECT_EQ(report.dumps_failed, 20);
+  int pngs = 0;
+  for (const auto& entry : fs::directory_iterator(dir_ / "frames")) {
+    int w = 0, h = 0;
+    EXPECT_TRUE(validPng(entry.path(), &w, &h)) << entry.path();
+    EXPECT_EQ(w, 96);
+    EXPECT_EQ(h, 64);
+    ++pngs;
+  }
+  EXPECT_EQ(pngs, 10);
+}
+
+// A full disk: a 48 KiB tmpfs (skipped where mounting is not allowed).
+TEST_F(KioskTest, FullDiskWarnsOnceAndKeepsCompleteFrames) {
+  const fs::path mount_point = dir_ / "tiny";
+  fs::create_directories(mount_point);
+  if (mount("tmpfs", mount_point.c_str(), "tmpfs", 0, "size=48k") != 0) {
+    GTEST_SKIP() << "cannot mount a tmpfs here (" << std::strerror(errno) << ")";
+  }
+  KioskOptions o = smallKiosk();
+  o.quality = "low";
+  o.frames = 40;
+  o.dump_every = 1;
+  o.dump_dir = mount_point.string();
+  o.keep = 1000;
+  KioskHooks hooks;
+  std::vector<std::string> lines;
+  hooks.log = [&](const std::string& line) { lines.push_back(line); };
+  KioskReport report;
+  const int code = runKioskLoop(o, hooks, &report);
+  int pngs = 0, invalid = 0, temporaries = 0;
+  for (const auto& entry : fs::directory_iterator(mount_point)) {
+    if (entry.path().extension() == ".tmp") {
+      ++temporaries;
+      continue;
+    }
+    int w = 0, h = 0;
+    invalid += !validPng(entry.path(), &w, &h);
+    ++pngs;
+  }
+  umount(mount_point.c_str());
+  ASSERT_EQ(code, 0);
+  EXPECT_EQ(report.frames, 40);
+  EXPECT_EQ(dumpWarnings(lines), 1);
+  EXPECT_GT(report.dumps_written, 0);
+  EXPECT_GT(report.dumps_failed, 0);
+  EXPECT_EQ(pngs, report.dumps_written);
+  EXPECT_EQ(invalid, 0);
+  EXPECT_EQ(temporaries, 0);
+}
+
+TEST_F(KioskTest, KeepsOnlyTheLastKDumps) {
+  KioskOptions o = smallKiosk();
+  o.quality = "low";
+  o.frames = 12;
+  o.dump_every = 2;
+  o.dump_dir = (dir_ / "dumps").string();
+  o.keep = 3;
+  KioskHooks hooks;
+  hooks.log = [](const std::string&) {};
+  KioskReport report;
+  ASSERT_EQ(runKioskLoop(o, hooks, &report), 0);
+  std::vector<std::string> names;
+  for (const auto& entry : fs::directory_iterator(dir_ / "dumps")) {
+    names.push_back(entry.path().filename().string());
+  }
+  std::sort(names.begin(), names.end());
+  EXPECT_EQ(names, (std::vector<std::string>{"frame-00000006.png", "frame-00000008.png",
+                                             "frame-00000010.png"}));
+}
+
+TEST_F(KioskTest, GlErrorRebuildsTheContextAndResumes) {
+  KioskOptions o = smallKiosk();
+  o.quality = "medium";
+  o.frames = 20;
+  const int baseline = liveGlObjects();
+  KioskHooks hooks;
+  std::vector<std::string> lines;
+  hooks.log = [&](const std::string& line) { lines.push_back(line); };
+  int thrown = 0;
+  hooks.before_frame = [&](std::int64_t f) {
+    if (f == 5 && thrown++ == 0) throw GlError("injected: GL_OUT_OF_MEMORY");
+  };
+  KioskReport report;
+  ASSERT_EQ(runKioskLoop(o, hooks, &report), 0);
+  EXPECT_EQ(report.frames, 20);
+  EXPECT_EQ(report.recoveries, 1);
+  EXPECT_NE(lines.back().find("recoveries 1"), std::string::npos) << lines.back();
+  EXPECT_EQ(liveGlObjects(), baseline);
+}
+
+TEST_F(KioskTest, SigtermEndsTheLoopAfterTheFrameAndReleasesEverything) {
+  KioskOptions o = smallKiosk();
+  o.quality = "medium";
+  o.frames = 100000;  // a safety net: the signal must end it long before
+  const int baseline = liveGlObjects();
+  KioskSignalHandlers handlers;
+  KioskHooks hooks;
+  hooks.log = [](const std::string&) {};
+  hooks.stop = &kioskSignals().stop;
+  hooks.reload = &kioskSignals().reload;
+  std::atomic<std::int64_t> rendered{0};
+  int live_during = 0;
+  hooks.on_frame = [&](std::int64_t f, const Renderer&, const FrameStats&) {
+    rendered = f + 1;
+    live_during = liveGlObjects();
+  };
+  std::atomic<bool> done{false};
+  std::thread sender([&] {
+    while (rendered.load() < 5 && !done.load()) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    if (done.load()) return;
+    kill(getpid(), SIGTERM);
+  });
+  KioskReport report;
+  const int code = runKioskLoop(o, hooks, &report);
+  done = true;
+  sender.join();
+  EXPECT_EQ(code, 0);
+  EXPECT_TRUE(report.stopped);
+  EXPECT_EQ(kioskSignals().stop_signal.load(), SIGTERM);
+  EXPECT_GE(report.frames, 5);
+  EXPECT_LT(report.frames, 100);
+  EXPECT_GT(live_during, baseline);
+  EXPECT_EQ(liveGlObjects(), baseline);
+}
+
+TEST_F(KioskTest, NoDrmDeviceIsOneClearErrorAndExitCodeTwo) {
+  if (fs::exists("/dev/dri")) GTEST_SKIP() << "this machine has /dev/dri";
+  KioskOptions o = smallKiosk();
+  o.output = "kms:HDMI-A-1";
+  o.quality = "low";  // the test board's switch is not read
+  KioskHooks hooks;
+  std::vector<std::string> lines;
+  hooks.log = [&](const std::string& line) { lines.push_back(line); };
+  KioskReport report;
+  EXPECT_EQ(runKioskLoop(o, hooks, &report), 2);
+  ASSERT_EQ(lines.size(), 1u);
+  EXPECT_TRUE(lines[0].find("/dev/dri") != std::string::npos ||
+              lines[0].find("no KMS") != std::string::npos)
+      << lines[0];
+}
+
+}  // namespace
+}  // namespace skin
