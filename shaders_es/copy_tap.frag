@@ -12,6 +12,7 @@ out vec4 o_light;
 // As poisson_blur.frag: round to the nearest fp16 so a truncating store stays exact.
 vec4 storable(vec4 v) {
 #ifdef LIGHT_MAP_HALF_FLOAT
+  v = min(v, vec4(65504.0));
   return vec4(unpackHalf2x16(packHalf2x16(v.rg)), unpackHalf2x16(packHalf2x16(v.ba)));
 #else
   return v;

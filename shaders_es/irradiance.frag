@@ -28,5 +28,12 @@ void main() {
     vec3 visibility = (i == u_shadow_light) ? shadowTransmittance(v_shadow_coord) : vec3(1.0);
     irradiance += u_light_radiance[i] * visibility * n_dot_l;
   }
-  o_irradiance = vec4(irradiance * u_encode_scale, 1.0);
+  vec3 stored = irradiance * u_encode_scale;
+#ifdef LIGHT_MAP_HALF_FLOAT
+  // The largest half float: GLES does not promise that a store saturates rather than writing
+  // +Inf. Rounded to the nearest half first, for drivers that truncate on store (llvmpipe).
+  stored = min(stored, vec3(65504.0));
+  stored = vec3(unpackHalf2x16(packHalf2x16(stored.rg)), unpackHalf2x16(packHalf2x16(stored.bb)).x);
+#endif
+  o_irradiance = vec4(stored, 1.0);
 }

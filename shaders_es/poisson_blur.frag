@@ -20,6 +20,7 @@ uniform vec2 u_taps[kMaxTaps];          // unit-disc offsets, tap 0 is the centr
 uniform vec3 u_tap_weights[kMaxTaps];   // per-channel weights (RGB scatter differently)
 uniform float u_radius_mm;
 uniform vec2 u_texel_size;              // 1 / light-map size
+uniform vec2 u_radius_mm_texel_size;    // u_radius_mm * u_texel_size: one uniform, no overflow
 
 uniform bool u_dilate;
 uniform int u_dilate_texels;
@@ -31,6 +32,7 @@ out vec4 o_light;
 // map darkens over many passes. Rounding to the nearest fp16 here makes the store exact.
 vec4 storable(vec4 v) {
 #ifdef LIGHT_MAP_HALF_FLOAT
+  v = min(v, vec4(65504.0));  // no +Inf, whatever the driver does on overflow
   return vec4(unpackHalf2x16(packHalf2x16(v.rg)), unpackHalf2x16(packHalf2x16(v.ba)));
 #else
   return v;
@@ -73,7 +75,7 @@ void main() {
   float multiplier = u_use_kernel_map ? texture(u_kernel_size, uv).r * (255.0 / 128.0)
                                       : u_constant_multiplier;
   vec2 mm_per_texel = exp2(stretch.rg * 20.0 - 10.0);
-  vec2 uv_per_unit = (u_radius_mm * multiplier / mm_per_texel) * u_texel_size;
+  vec2 uv_per_unit = u_radius_mm_texel_size * (multiplier / mm_per_texel);
 
   vec3 sum = vec3(0.0);
   vec3 weight = vec3(0.0);

@@ -220,7 +220,7 @@ TEST_F(BenchRun, QuickRunGivesFiniteRowsForEveryConfiguration) {
     EXPECT_FALSE(r.passes.empty());
     for (const PassMedian& p : r.passes) EXPECT_TRUE(std::isfinite(p.ms)) << p.pass;
     on_front += r.on_front;
-    if (r.config.settings.technique == Technique::kPlain) {
+    if (r.config.settings.technique != Technique::kTextureSpace) {  // plain, preintegrated
       EXPECT_EQ(r.light_map_size, 0);
       EXPECT_TRUE(std::isnan(r.copy_ms));
       EXPECT_TRUE(r.fetch_ratios.empty());

@@ -62,35 +62,30 @@ TEST(Fp16Model, HalfFloatStorageOverflowsToInfinityAbove65504) {
   EXPECT_TRUE(std::isinf(kMediump(1e5f)));
 }
 
-// Finding 2: the accumulator. The fitted weights are un-normalised Gaussians (centre 1), so
-// sum += w * s reaches sum(w) * irradiance before the final division: sum(w) is several
-// units, and a mediump accumulator overflows for irradiance far below fp16's own limit. highp
-// is required for `sum` -- or the CPU divides the weights by their sum, after which the
-// accumulator never exceeds the largest input and mediump holds up to 65504.
-TEST(Fp16Model, MediumpAccumulatorOverflowsUnlessTheWeightsAreNormalised) {
+// Finding 2: the accumulator. Un-normalised Gaussian weights (centre 1) would make
+// sum += w * s reach sum(w) * irradiance before the final division and overflow a mediump
+// accumulator far below fp16's own limit; fitBlurKernels therefore normalises each channel's
+// weights to 1, after which the accumulator never exceeds the largest input and mediump holds
+// up to 65504.
+TEST(Fp16Model, NormalisedWeightsKeepAMediumpAccumulatorInRange) {
   const BlurPassKernel kernel = fitBlurKernels(1, 12)[0];
   const glm::vec3 total = weightSum(kernel);
-  const float widest = std::max({total.r, total.g, total.b});
-  const float overflow_at = Arithmetic::kMaxHalf / widest;
-  std::printf(
-      "[fp16] blur weight sums r %.3f g %.3f b %.3f: a mediump accumulator overflows "
-      "for irradiance above %.0f\n",
-      total.r, total.g, total.b, overflow_at);
-  EXPECT_GT(widest, 2.0f);
-  // Below the threshold mediump is fine, above it the sum is +Inf and so is the output.
-  const glm::vec4 below = blurConstant(kMediump, 0.5f * overflow_at, kernel);
-  const glm::vec4 above = blurConstant(kMediump, 1.2f * overflow_at, kernel);
-  EXPECT_TRUE(std::isfinite(below.r));
-  EXPECT_TRUE(std::isinf(above.r) || std::isnan(above.r)) << above.r;
-  // The same irradiance in highp: exact.
-  const float c = kMediump(1.2f * overflow_at);
-  EXPECT_LT(relativeError(blurConstant(kHighp, c, kernel).r, c), 1e-5f);
-  // Normalised weights: mediump survives up to the storable maximum.
-  const glm::vec4 normalised = blurConstant(kMediump, 60000.0f, kernel, true);
+  std::printf("[fp16] blur weight sums r %.3f g %.3f b %.3f\n", total.r, total.g, total.b);
+  for (int ch = 0; ch < 3; ++ch) EXPECT_NEAR(total[ch], 1.0f, 1e-5f) << ch;
+  // Mediump survives up to the storable maximum.
+  const glm::vec4 mediump = blurConstant(kMediump, 60000.0f, kernel);
   for (int ch = 0; ch < 3; ++ch) {
-    ASSERT_TRUE(std::isfinite(normalised[ch]));
-    EXPECT_LT(relativeError(normalised[ch], 60000.0f), 5e-3f) << ch;
+    ASSERT_TRUE(std::isfinite(mediump[ch]));
+    EXPECT_LT(relativeError(mediump[ch], 60000.0f), 5e-3f) << ch;
   }
+  // Scaled back up to centre-1 weights, the same irradiance overflows: the reason for it.
+  BlurPassKernel raw = kernel;
+  for (auto& w : raw.weights) w /= kernel.weights[0];
+  const glm::vec3 raw_total = weightSum(raw);
+  const float widest = std::max({raw_total.r, raw_total.g, raw_total.b});
+  EXPECT_GT(widest, 2.0f);
+  const glm::vec4 overflowed = blurConstant(kMediump, 1.2f * Arithmetic::kMaxHalf / widest, raw);
+  EXPECT_TRUE(std::isinf(overflowed.r) || std::isnan(overflowed.r)) << overflowed.r;
 }
 
 // Finding 3: low light. Below 2^-14 = 6.1e-5 fp16 is subnormal: irradiance 1e-6 is held

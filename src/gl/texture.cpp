@@ -61,6 +61,18 @@ RenderTarget::RenderTarget(int width, int height, const TextureFormat& format,
   requireComplete(label + ", " + format.name);
 }
 
+void RenderTarget::uploadRgba8(const std::vector<std::uint8_t>& rgba) const {
+  if (rgba.size() != static_cast<std::size_t>(width()) * height() * 4 ||
+      color_.format().type != GL_UNSIGNED_BYTE) {
+    throw GlError(label_ + ": 8-bit upload does not fit this target");
+  }
+  glBindTexture(GL_TEXTURE_2D, color_.name());
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, width(), height(), GL_RGBA, GL_UNSIGNED_BYTE,
+                  rgba.data());
+  checkGl("glTexSubImage2D(" + label_ + ")");
+}
+
 DepthBuffer::DepthBuffer(int width, int height, const std::string& label)
     : renderbuffer_(genRenderbuffer()), width_(width), height_(height) {
   glBindRenderbuffer(GL_RENDERBUFFER, renderbuffer_.get());
@@ -70,7 +82,8 @@ DepthBuffer::DepthBuffer(int width, int height, const std::string& label)
 
 void RenderTarget::attachSharedDepth(GLuint depth_renderbuffer) const {
   glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_.get());
-  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_renderbuffer);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER,
+                            depth_renderbuffer);
   requireComplete(label_ + " with the shared cull-mask depth");
 }
 
@@ -151,8 +164,8 @@ DepthTarget::DepthTarget(int size, bool with_hair_opacity, const std::string& la
              label),
       framebuffer_(genFramebuffer()) {
   if (with_hair_opacity) {
-    color_ = Texture2D(size, size, formats::kRgba8, nullptr, {GL_LINEAR, GL_LINEAR, GL_CLAMP_TO_EDGE},
-                       label + " hair opacity");
+    color_ = Texture2D(size, size, formats::kRgba8, nullptr,
+                       {GL_LINEAR, GL_LINEAR, GL_CLAMP_TO_EDGE}, label + " hair opacity");
   }
   // Hardware comparison: a sampler2DShadow lookup returns the filtered (PCF) visibility.
   glBindTexture(GL_TEXTURE_2D, depth_.name());

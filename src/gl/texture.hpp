@@ -83,6 +83,7 @@ class RenderTarget {
   // Replaces the contents with linear RGBA floats, row 0 = GL's bottom row (tests and
   // reused light maps).
   void uploadRgbaFloat(const std::vector<float>& rgba) const;
+  void uploadRgba8(const std::vector<std::uint8_t>& rgba) const;  // 8-bit targets
 
  private:
   Texture2D color_;

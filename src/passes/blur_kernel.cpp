@@ -125,6 +125,11 @@ std::vector<BlurPassKernel> fitBlurKernels(int passes, int disc_taps, float radi
       }
       kernel.weights.push_back(w);
     }
+    // Normalised per channel: the shader divides by the weight it finds anyway, but weights
+    // that sum to 1 keep its accumulator within fp16 range on mediump-only GPUs.
+    glm::vec3 sum(0.0f);
+    for (const auto& w : kernel.weights) sum += w;
+    for (auto& w : kernel.weights) w /= sum;
     kernel.variance_mm2 = discreteVariance(kernel.taps, kernel.weights, kernel.radius_mm);
     kernels.push_back(std::move(kernel));
   }

@@ -27,7 +27,7 @@ std::vector<glm::vec2> poissonDiscTaps(int count, std::uint32_t seed);
 struct BlurPassKernel {
   float radius_mm = 0.0f;          // disc radius at kernel multiplier 1
   std::vector<glm::vec2> taps;     // unit disc, rotated per pass to break up structure
-  std::vector<glm::vec3> weights;  // per tap, per channel, un-normalised
+  std::vector<glm::vec3> weights;  // per tap, per channel; each channel sums to 1
   glm::dvec3 variance_mm2{0.0};    // per-axis variance of this pass's discrete filter
 };
 

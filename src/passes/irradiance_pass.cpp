@@ -4,7 +4,10 @@
 
 namespace skin {
 
-IrradiancePass::IrradiancePass() : program_("texture_space.vert", "irradiance.frag") {}
+IrradiancePass::IrradiancePass(bool half_float_target)
+    : program_("texture_space.vert", "irradiance.frag",
+               half_float_target ? std::vector<std::string>{"LIGHT_MAP_HALF_FLOAT 1"}
+                                 : std::vector<std::string>{}) {}
 
 void beginTextureSpaceRaster(const RenderTarget& target, bool cull_mask) {
   target.bindForDrawing();

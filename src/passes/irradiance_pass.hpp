@@ -9,7 +9,8 @@ namespace skin {
 
 class IrradiancePass {
  public:
-  IrradiancePass();
+  // `half_float_target`: the light map is RGBA16F (the shader then clamps and rounds).
+  explicit IrradiancePass(bool half_float_target = false);
   // Clears the light map to (0,0,0,0) = "no chart here", then shades every covered texel
   // (with `cull_mask`, only those the cull pass kept).
   void run(const RenderTarget& light_map, const std::vector<MeshDraw>& skin,

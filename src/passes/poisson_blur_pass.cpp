@@ -36,7 +36,9 @@ void PoissonBlurPass::run(const RenderTarget& source, const RenderTarget& target
   program_.setArray("u_taps", kernel.taps);
   program_.setArray("u_tap_weights", kernel.weights);
   program_.set("u_radius_mm", kernel.radius_mm);
-  program_.set("u_texel_size", glm::vec2(1.0f / source.width(), 1.0f / source.height()));
+  const glm::vec2 texel_size(1.0f / source.width(), 1.0f / source.height());
+  program_.set("u_texel_size", texel_size);
+  program_.set("u_radius_mm_texel_size", kernel.radius_mm * texel_size);
   program_.set("u_dilate", dilate_texels > 0 ? 1 : 0);
   program_.set("u_dilate_texels", std::min(dilate_texels, 16));
   glBindVertexArray(empty_vertex_array_.get());

@@ -17,11 +17,28 @@ namespace skin {
 
 void writePng(const std::string& path, int width, int height, int channels,
               const std::vector<std::uint8_t>& pixels) {
+  // Encode in memory, then write with every error checked: stb's own file writer ignores
+  // fwrite failures, which on a full disk would rename a truncated PNG into place.
+  std::vector<std::uint8_t> encoded;
+  const auto append = [](void* context, void* data, int size) {
+    auto* out = static_cast<std::vector<std::uint8_t>*>(context);
+    const auto* bytes = static_cast<const std::uint8_t*>(data);
+    out->insert(out->end(), bytes, bytes + size);
+  };
+  if (!stbi_write_png_to_func(append, &encoded, width, height, channels, pixels.data(),
+                              width * channels)) {
+    throw std::runtime_error(path + ": cannot encode PNG");
+  }
   const std::string temporary = path + ".tmp";
-  if (!stbi_write_png(temporary.c_str(), width, height, channels, pixels.data(),
-                      width * channels)) {
+  std::FILE* file = std::fopen(temporary.c_str(), "wb");
+  if (!file) throw std::runtime_error(path + ": cannot write PNG (" + std::strerror(errno) + ")");
+  const bool written = std::fwrite(encoded.data(), 1, encoded.size(), file) == encoded.size();
+  const int write_errno = errno;
+  const bool closed = std::fclose(file) == 0;
+  if (!written || !closed) {
     std::remove(temporary.c_str());
-    throw std::runtime_error(path + ": cannot write PNG (" + std::strerror(errno) + ")");
+    throw std::runtime_error(path + ": cannot write PNG (" +
+                             std::strerror(written ? errno : write_errno) + ")");
   }
   if (std::rename(temporary.c_str(), path.c_str()) != 0) {
     const std::string why = std::strerror(errno);

@@ -158,7 +158,7 @@ Renderer::Renderer(const GlCapabilities& caps, const Scene& scene, const RenderS
   }
   if (plan_.light_map_size > 0) {
     const int size = plan_.light_map_size;
-    irradiance_pass_ = std::make_unique<IrradiancePass>();
+    irradiance_pass_ = std::make_unique<IrradiancePass>(light_map_format_ == &formats::kRgba16f);
     stretch_pass_ = std::make_unique<StretchMapPass>();
     for (int i = 0; i < 2; ++i) {
       light_map_[i] = RenderTarget(size, size, *light_map_format_, DepthAttachment::kNone,
@@ -213,7 +213,6 @@ void Renderer::markDilationRing() {
   const int size = stretch_map_.width();
   std::vector<std::uint8_t> texels = stretch_map_.readRgba8();
   const int reach = settings_.dilation ? settings_.dilation_texels : 0;
-  std::vector<float> values(texels.size());
   for (int y = 0; y < size; ++y) {
     for (int x = 0; x < size; ++x) {
       std::uint8_t* t = &texels[(static_cast<std::size_t>(y) * size + x) * 4];
@@ -230,8 +229,7 @@ void Renderer::markDilationRing() {
       if (near_chart) t[2] = 255;
     }
   }
-  for (std::size_t i = 0; i < texels.size(); ++i) values[i] = texels[i] / 255.0f;
-  stretch_map_.uploadRgbaFloat(values);
+  stretch_map_.uploadRgba8(texels);
 }
 
 Renderer::~Renderer() = default;
