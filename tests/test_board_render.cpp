@@ -417,8 +417,10 @@ TEST_F(SwitchFaultTest, MissingChipWarnsOnceKeepsTheDefaultAndRenders) {
 TEST_F(SwitchFaultTest, SkinrenderOnRpi4WarnsOnceAndWritesTheImage) {
   const char* platform = std::getenv("SKIN_TEST_PLATFORM");
   const std::string dir = ::testing::TempDir();
-  const std::string png = dir + "board_render_rpi4.png";
-  const std::string log = dir + "board_render_rpi4.log";
+  // Per platform: CTest runs the EGL and OSMesa instances of this test in parallel.
+  const std::string tag = std::string(platform ? platform : "egl") + "_" + std::to_string(getpid());
+  const std::string png = dir + "board_render_rpi4_" + tag + ".png";
+  const std::string log = dir + "board_render_rpi4_" + tag + ".log";
   std::remove(png.c_str());
   const std::string command = std::string(SKINRENDER_EXE) + " render --board rpi4 --size 160x96" +
                               " --frames 3 --platform " + (platform ? platform : "egl") +
