@@ -26,10 +26,16 @@ out = sys.argv[1]
 def load(name):
     return json.load(open(f"{out}/{name}.json"))
 def median_of(name, passes=None):
+    """Median over frames 2..N (the first compiles shaders) of the GPU time of `passes`, or,
+    with passes=None, of the whole frame's wall time up to glFinish (robust where a driver
+    credits queued work to whichever pass flushes it)."""
     d = load(name)
     values = []
-    for f in d["frames"][1:]:  # the first frame compiles shaders
-        values.append(sum(p["ms"] for p in f["passes"] if passes is None or p["name"] in passes))
+    for f in d["frames"][1:]:
+        if passes is None:
+            values.append(f["cpu_ms"])
+        else:
+            values.append(sum(p["ms"] for p in f["passes"] if p["name"] in passes))
     return statistics.median(values)
 ts = {"cull", "irradiance", "blur"}
 r = load("front")
@@ -39,7 +45,7 @@ print(f"front view texture-space ms: culled {front:.1f}, --no-cull {nocull:.1f},
 print(f"  texel fraction kept: {r['frames'][-1]['texel_fraction']:.3f}")
 far, plain = median_of("far"), median_of("far_plain")
 fr = load("far")["frames"][-1]
-print(f"far view frame ms: texture-space {far:.1f} (lod {fr['lod']}, reused {fr['lightmap_reused']}), plain {plain:.1f}, ratio {far / plain:.3f} (goal <= 1.1)")
+print(f"far view frame ms (wall, to glFinish): texture-space {far:.1f} (lod {fr['lod']}, reused {fr['lightmap_reused']}), plain {plain:.1f}, ratio {far / plain:.3f} (goal <= 1.1)")
 away = median_of("away", ts)
 print(f"head off-screen texture-space ms: {away:.2f} (passes: {[p['name'] for p in load('away')['frames'][-1]['passes']]})")
 PY
