@@ -1,6 +1,8 @@
 // The numbers behind the Poisson-disc blur: profile, taps, and the fit of passes to profile.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include "passes/blur_kernel.hpp"
 
 namespace skin {
@@ -63,6 +65,20 @@ TEST(BlurFit, MorePassesMeanSmallerRadii) {
   EXPECT_GT(fitBlurKernels(1, 12)[0].radius_mm, fitBlurKernels(4, 12)[0].radius_mm);
   // Radius covers 2.5 sigma of red: sqrt(1.38286 / 4) * 2.5 = 1.4699 mm.
   EXPECT_NEAR(fitBlurKernels(4, 12)[0].radius_mm, 1.4699f, 1e-3f);
+}
+
+TEST(BlurFit, ResidualAgainstTheProfileIsReportedAndBounded) {
+  // Variance matching gives the same residual for any pass count (the sum is one Gaussian);
+  // it is well below the "no blur at all" case, whose residual is 1 by definition.
+  const glm::dvec3 one = profileFitResidual(fitBlurKernels(1, 12));
+  const glm::dvec3 four = profileFitResidual(fitBlurKernels(4, 12));
+  std::printf("[fit] residual r %.3f g %.3f b %.3f\n", one.r, one.g, one.b);
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_GT(one[c], 0.0);
+    EXPECT_LT(one[c], 1.0);
+    EXPECT_NEAR(one[c], four[c], 0.02);
+  }
+  EXPECT_EQ(profileFitResidual({}), glm::dvec3(1.0));
 }
 
 TEST(BlurFit, ZeroPassesIsNoKernel) {

@@ -15,6 +15,7 @@
 #include "gl/capabilities.hpp"
 #include "gl/gl.hpp"
 #include "gl/objects.hpp"
+#include "passes/blur_kernel.hpp"
 #include "render/camera_rig.hpp"
 #include "render/image_io.hpp"
 #include "render/renderer.hpp"
@@ -438,6 +439,11 @@ int runRender(const RenderOptions& options) {
           {"blur_passes", renderer->plan().count(PassKind::kBlur)},
           {"poisson_taps", settings.poisson_taps},
           {"plan", renderer->plan().describe()},
+          {"blur_fit_residual",
+           [&] {
+             const glm::dvec3 r = profileFitResidual(renderer->blurKernels());
+             return std::vector<double>{r.r, r.g, r.b};
+           }()},
           {"render_target_bytes", renderer->renderTargetBytes()},
           {"live_gl_objects", liveGlObjects()},
           {"frames", frames},

@@ -24,6 +24,31 @@ glm::dvec3 skinProfileVariance() {
   return variance;
 }
 
+glm::dvec3 profileFitResidual(const std::vector<BlurPassKernel>& kernels) {
+  constexpr double kPi = 3.14159265358979323846;
+  glm::dvec3 variance(0.0);
+  for (const auto& k : kernels) variance += k.variance_mm2;
+  auto gaussian = [&](double v, double r) {
+    return std::exp(-r * r / (2.0 * v)) / (2.0 * kPi * v);
+  };
+  glm::dvec3 error(0.0), norm(0.0);
+  const int steps = 20000;
+  const double dr = 20.0 / steps;
+  for (int i = 0; i < steps; ++i) {
+    const double r = (i + 0.5) * dr;
+    const double area = 2.0 * kPi * r * dr;
+    for (int c = 0; c < 3; ++c) {
+      double profile = 0.0;
+      for (const auto& g : skinProfile()) profile += g.weight[c] * gaussian(g.variance_mm2, r);
+      // No passes: the light map is used as is, a delta; its L2 distance is the profile's norm.
+      const double fit = variance[c] > 0.0 ? gaussian(variance[c], r) : 0.0;
+      error[c] += (fit - profile) * (fit - profile) * area;
+      norm[c] += profile * profile * area;
+    }
+  }
+  return glm::sqrt(error / norm);
+}
+
 std::vector<glm::vec2> poissonDiscTaps(int count, std::uint32_t seed) {
   std::vector<glm::vec2> taps{{0.0f, 0.0f}};
   std::mt19937 rng(seed);

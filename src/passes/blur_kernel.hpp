@@ -38,6 +38,13 @@ struct BlurPassKernel {
 // are solved so the discrete filter has exactly its target variance.
 std::vector<BlurPassKernel> fitBlurKernels(int passes, int disc_taps, float radius_scale = 1.0f);
 
+// How well K passes approximate the profile: the passes convolve to (nearly) a Gaussian of the
+// summed per-channel variance, compared with the six-Gaussian profile R as the relative L2
+// error over the plane, sqrt(∫(G - R)² dA / ∫R² dA), per channel. The radially symmetric
+// integrals are evaluated numerically on r in [0, 20] mm. A single Gaussian cannot follow both
+// the sharp core and the long red tail, so this is the price of the cheap filter.
+glm::dvec3 profileFitResidual(const std::vector<BlurPassKernel>& kernels);
+
 // Per-axis variance (mm^2) of a discrete, normalised filter with these taps and weights.
 glm::dvec3 discreteVariance(const std::vector<glm::vec2>& taps,
                             const std::vector<glm::vec3>& weights, float radius_mm);
