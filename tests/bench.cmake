@@ -6,7 +6,8 @@ skin_add_test(test_copy_pass GL SOURCES test_copy_pass.cpp LIBS skin_render)
 if(TARGET skin_reference)
   set(SKIN_BENCH_SRC
       ${CMAKE_SOURCE_DIR}/src/app/bench_sweep.cpp ${CMAKE_SOURCE_DIR}/src/app/bench_plot.cpp
-      ${CMAKE_SOURCE_DIR}/src/app/plot_canvas.cpp ${CMAKE_SOURCE_DIR}/src/app/bench_command.cpp)
+      ${CMAKE_SOURCE_DIR}/src/app/plot_canvas.cpp ${CMAKE_SOURCE_DIR}/src/app/bench_command.cpp
+      ${CMAKE_SOURCE_DIR}/src/app/cli_common.cpp)
   skin_add_test(test_bench GL SOURCES test_bench.cpp ${SKIN_BENCH_SRC}
                 LIBS skin_render skin_reference CLI11::CLI11)
   target_include_directories(test_bench PRIVATE ${CMAKE_SOURCE_DIR}/src/app)

@@ -1,5 +1,7 @@
 #include "bench_command.hpp"
 
+#include "cli_common.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <unistd.h>
@@ -19,23 +21,6 @@
 
 namespace skin {
 namespace {
-
-class BenchInputError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
-bool parseSize(const std::string& text, int* width, int* height) {
-  int w = 0, h = 0;
-  char x = 0, extra = 0;
-  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X') ||
-      w < 1 || h < 1 || w > 16384 || h > 16384) {
-    return false;
-  }
-  *width = w;
-  *height = h;
-  return true;
-}
 
 std::string fixed(double v, int digits) {
   if (std::isnan(v)) return "-";
@@ -73,7 +58,7 @@ void writeText(const std::string& option, const std::string& path, const std::st
   std::ofstream out(path);
   out << text;
   out.close();
-  if (!out) throw BenchInputError(option + " " + path + ": cannot write");
+  if (!out) throw BadOption(option + " " + path + ": cannot write");
 }
 
 // A bar on a terminal (rewritten in place); one line per configuration in a log.
@@ -143,14 +128,7 @@ void addBenchOptions(CLI::App& command, BenchCommandOptions* o) {
           "--size",
           [o](const std::string& text) { parseSize(text, &o->bench.width, &o->bench.height); },
           "Image size WIDTHxHEIGHT (the reference is rendered at the same size)")
-      ->check(CLI::Validator(
-          [](std::string& text) {
-            int w = 0, h = 0;
-            return parseSize(text, &w, &h)
-                       ? std::string()
-                       : "'" + text + "' is not WIDTHxHEIGHT with each side in 1..16384";
-          },
-          "WxH"))
+      ->check(sizeValidator())
       ->default_str("the board's output (quick: 200x120)");
   command
       .add_option("--spacing-mm", o->bench.reference_spacing_mm,
@@ -298,114 +276,101 @@ std::string benchJson(const BenchReport& report) {
   return j.dump(2) + "\n";
 }
 
-int runBenchCommand(const BenchCommandOptions& options) {
+namespace {
+
+int benchCommand(const BenchCommandOptions& options) {
+  BoardConfig board = resolveBoardConfig(options.board);
+  PlatformChoice platform = options.platform;
+  if (platform == PlatformChoice::kAuto) {
+    if (board.egl_platform == EglPlatformPreference::kEgl) platform = PlatformChoice::kEgl;
+    if (board.egl_platform == EglPlatformPreference::kOsmesa) platform = PlatformChoice::kOsMesa;
+  }
+  Scene scene;
+  if (options.scene_path.empty()) {
+    scene = makeDefaultHeadScene();
+  } else {
+    LoadOptions load_options;
+    load_options.sidecar_path = options.sidecar;
+    LoadResult loaded = loadGltfScene(options.scene_path, load_options);
+    for (const auto& w : loaded.warnings) std::cerr << "skinrender: warning: " << w << "\n";
+    scene = std::move(loaded.scene);
+  }
+  std::vector<std::string> attempts;
+  std::unique_ptr<GlContext> context;
   try {
-    BoardConfig board = resolveBoardConfig(options.board);
-    PlatformChoice platform = options.platform;
-    if (platform == PlatformChoice::kAuto) {
-      if (board.egl_platform == EglPlatformPreference::kEgl) platform = PlatformChoice::kEgl;
-      if (board.egl_platform == EglPlatformPreference::kOsmesa) platform = PlatformChoice::kOsMesa;
-    }
-    Scene scene;
-    if (options.scene_path.empty()) {
-      scene = makeDefaultHeadScene();
-    } else {
-      LoadOptions load_options;
-      load_options.sidecar_path = options.sidecar;
-      LoadResult loaded = loadGltfScene(options.scene_path, load_options);
-      for (const auto& w : loaded.warnings) std::cerr << "skinrender: warning: " << w << "\n";
-      scene = std::move(loaded.scene);
-    }
-    std::vector<std::string> attempts;
-    std::unique_ptr<GlContext> context;
-    try {
-      context = createHeadlessContext(platform, &attempts);
-    } catch (const PlatformError& e) {
-      for (const auto& line : attempts) std::cerr << "skinrender: tried " << line << "\n";
-      std::cerr << "skinrender: " << e.what() << "\n";
-      return 1;
-    }
-    const GlCapabilities caps = detectCapabilities(*context);
-    std::cerr << "skinrender: platform " << context->platformName() << " (" << context->detail()
-              << "), GL_RENDERER " << caps.renderer << ", " << caps.version << "\n";
-    GpuLimits limits;
-    limits.max_texture_size = caps.max_texture_size;
-    limits.float_render_targets = caps.half_float_render_targets;
-    limits.renderer = caps.renderer;
-    for (const auto& w : fitBoardToLimits(&board, limits)) {
-      std::cerr << "skinrender: warning: " << w << "\n";
-    }
-    // Fail on unwritable outputs now, not after the sweep.
-    for (const auto& [option, path] : {std::pair<const char*, std::string>{"--csv", options.csv},
-                                       {"--json", options.json},
-                                       {"--plot", options.plot}}) {
-      if (path.empty()) continue;
-      const bool existed = std::filesystem::exists(path);
-      const bool writable = static_cast<bool>(std::ofstream(path, std::ios::app));
-      if (!existed) std::filesystem::remove(path);
-      if (!writable) throw BenchInputError(std::string(option) + " " + path + ": cannot write");
-    }
-
-    ProgressBar progress;
-    BenchCallbacks callbacks;
-    callbacks.on_config = [&](int i, int n, const BenchConfig& c, const BenchRow* row) {
-      progress.update(i, n, c, row);
-    };
-    callbacks.on_message = [&](const std::string& m) { progress.message(m); };
-    BenchReport report = runBench(caps, scene, board, options.bench, callbacks);
-    report.platform = context->platformName();
-
-    std::cout << "skinrender bench: board " << report.board << ", " << report.width << "x"
-              << report.height << ", " << report.frames << " frames after " << report.warmup
-              << " warm-up, GL_RENDERER " << report.gl_renderer << " (" << report.gl_version
-              << "), timing " << report.timing_method << "\n";
-    std::cout << "reference: " << report.reference_spacing_mm << " mm spacing, "
-              << report.head_pixels << " head pixels, "
-              << (report.reference_from_cache ? "from the cache" : "computed") << " ("
-              << fixed(report.reference_compute_s, 1) << " s to compute)\n";
-    printBenchTable(std::cout, report);
-    std::cout << "x_" << report.anchor << ": frame time / " << report.anchor
-              << "'s, same run; fetch: median over blur passes of pass time / (taps x 1-tap "
-                 "copy time); *: on the Pareto front of (frame time, PSNR)\n";
-    if (report.anchor_row >= 0) {
-      const double first = report.rows[report.anchor_row].frame_ms;
-      std::cout << report.anchor
-                << " measured again after the sweep: " << fixed(report.anchor_end_ms, 2)
-                << " ms (first " << fixed(first, 2) << " ms, drift "
-                << fixed(100.0 * (report.anchor_end_ms / first - 1.0), 1) << "%)\n";
-    }
-    for (const auto& n : report.notes) std::cout << "note: " << n << "\n";
-    std::cout << "sweep took " << fixed(report.seconds, 1) << " s\n";
-
-    if (!options.csv.empty()) writeText("--csv", options.csv, benchCsv(report));
-    if (!options.json.empty()) writeText("--json", options.json, benchJson(report));
-    if (!options.plot.empty()) {
-      try {
-        writeBenchPlot(options.plot, report);
-      } catch (const std::runtime_error& e) {
-        throw BenchInputError(std::string("--plot: ") + e.what());
-      }
-    }
-    return 0;
-  } catch (const BenchInputError& e) {
-    std::cerr << "skinrender: " << e.what() << "\n";
-    return 2;
-  } catch (const ConfigError& e) {
-    std::cerr << "skinrender: " << e.what() << "\n";
-    return 2;
-  } catch (const InputError& e) {
-    std::cerr << "skinrender: " << e.what() << "\n";
-    return 2;
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "skinrender: " << e.what() << "\n";
-    return 2;
-  } catch (const GlError& e) {
-    std::cerr << "skinrender: GL error: " << e.what() << "\n";
-    return 1;
-  } catch (const std::runtime_error& e) {
+    context = createHeadlessContext(platform, &attempts);
+  } catch (const PlatformError& e) {
+    for (const auto& line : attempts) std::cerr << "skinrender: tried " << line << "\n";
     std::cerr << "skinrender: " << e.what() << "\n";
     return 1;
   }
+  const GlCapabilities caps = detectCapabilities(*context);
+  std::cerr << "skinrender: platform " << context->platformName() << " (" << context->detail()
+            << "), GL_RENDERER " << caps.renderer << ", " << caps.version << "\n";
+  GpuLimits limits;
+  limits.max_texture_size = caps.max_texture_size;
+  limits.float_render_targets = caps.half_float_render_targets;
+  limits.renderer = caps.renderer;
+  for (const auto& w : fitBoardToLimits(&board, limits)) {
+    std::cerr << "skinrender: warning: " << w << "\n";
+  }
+  // Fail on unwritable outputs now, not after the sweep.
+  for (const auto& [option, path] : {std::pair<const char*, std::string>{"--csv", options.csv},
+                                     {"--json", options.json},
+                                     {"--plot", options.plot}}) {
+    if (path.empty()) continue;
+    const bool existed = std::filesystem::exists(path);
+    const bool writable = static_cast<bool>(std::ofstream(path, std::ios::app));
+    if (!existed) std::filesystem::remove(path);
+    if (!writable) throw BadOption(std::string(option) + " " + path + ": cannot write");
+  }
+
+  ProgressBar progress;
+  BenchCallbacks callbacks;
+  callbacks.on_config = [&](int i, int n, const BenchConfig& c, const BenchRow* row) {
+    progress.update(i, n, c, row);
+  };
+  callbacks.on_message = [&](const std::string& m) { progress.message(m); };
+  BenchReport report = runBench(caps, scene, board, options.bench, callbacks);
+  report.platform = context->platformName();
+
+  std::cout << "skinrender bench: board " << report.board << ", " << report.width << "x"
+            << report.height << ", " << report.frames << " frames after " << report.warmup
+            << " warm-up, GL_RENDERER " << report.gl_renderer << " (" << report.gl_version
+            << "), timing " << report.timing_method << "\n";
+  std::cout << "reference: " << report.reference_spacing_mm << " mm spacing, " << report.head_pixels
+            << " head pixels, " << (report.reference_from_cache ? "from the cache" : "computed")
+            << " (" << fixed(report.reference_compute_s, 1) << " s to compute)\n";
+  printBenchTable(std::cout, report);
+  std::cout << "x_" << report.anchor << ": frame time / " << report.anchor
+            << "'s, same run; fetch: median over blur passes of pass time / (taps x 1-tap "
+               "copy time); *: on the Pareto front of (frame time, PSNR)\n";
+  if (report.anchor_row >= 0) {
+    const double first = report.rows[report.anchor_row].frame_ms;
+    std::cout << report.anchor
+              << " measured again after the sweep: " << fixed(report.anchor_end_ms, 2)
+              << " ms (first " << fixed(first, 2) << " ms, drift "
+              << fixed(100.0 * (report.anchor_end_ms / first - 1.0), 1) << "%)\n";
+  }
+  for (const auto& n : report.notes) std::cout << "note: " << n << "\n";
+  std::cout << "sweep took " << fixed(report.seconds, 1) << " s\n";
+
+  if (!options.csv.empty()) writeText("--csv", options.csv, benchCsv(report));
+  if (!options.json.empty()) writeText("--json", options.json, benchJson(report));
+  if (!options.plot.empty()) {
+    try {
+      writeBenchPlot(options.plot, report);
+    } catch (const std::runtime_error& e) {
+      throw BadOption(std::string("--plot: ") + e.what());
+    }
+  }
+  return 0;
+}
+
+}  // namespace
+
+int runBenchCommand(const BenchCommandOptions& options) {
+  return reportFailures([&] { return benchCommand(options); });
 }
 
 }  // namespace skin

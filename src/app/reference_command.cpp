@@ -1,5 +1,7 @@
 #include "reference_command.hpp"
 
+#include "cli_common.hpp"
+
 #include <cstdio>
 #include <iostream>
 #include <stdexcept>
@@ -26,31 +28,12 @@
 namespace skin {
 namespace {
 
-// Bad input found after parsing (files, sizes that disagree): one line, exit code 2.
-class ReferenceInputError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
-bool parseSize(const std::string& text, int* width, int* height) {
-  int w = 0, h = 0;
-  char x = 0, extra = 0;
-  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X') ||
-      w < 1 || h < 1 || w > 16384 || h > 16384) {
-    return false;
-  }
-  *width = w;
-  *height = h;
-  return true;
-}
-
 // An 8-bit PNG as RGBA, row 0 at the top.
 std::vector<std::uint8_t> readPngRgba8(const std::string& path, int* width, int* height) {
   int channels = 0;
   stbi_uc* pixels = stbi_load(path.c_str(), width, height, &channels, 4);
   if (!pixels) {
-    throw ReferenceInputError("--compare " + path + ": cannot read as PNG (" +
-                              stbi_failure_reason() + ")");
+    throw BadOption("--compare " + path + ": cannot read as PNG (" + stbi_failure_reason() + ")");
   }
   std::vector<std::uint8_t> out(pixels, pixels + static_cast<std::size_t>(*width) * *height * 4);
   stbi_image_free(pixels);
@@ -68,14 +51,7 @@ void addReferenceOptions(CLI::App& command, ReferenceCommandOptions* o) {
       .add_option_function<std::string>(
           "--size", [o](const std::string& text) { parseSize(text, &o->width, &o->height); },
           "Image size WIDTHxHEIGHT (the GPU image to compare must have the same)")
-      ->check(CLI::Validator(
-          [](std::string& text) {
-            int w = 0, h = 0;
-            return parseSize(text, &w, &h)
-                       ? std::string()
-                       : "'" + text + "' is not WIDTHxHEIGHT with each side in 1..16384";
-          },
-          "WxH"))
+      ->check(sizeValidator())
       ->default_str("800x480");
   command.add_option("--out", o->out, "Output PNG (sRGB, as the final pass writes)")
       ->default_str("reference.png");
@@ -92,68 +68,64 @@ void addReferenceOptions(CLI::App& command, ReferenceCommandOptions* o) {
                      "reference: RMSE, PSNR, max abs error and SSIM over the head's pixels");
 }
 
-int runReferenceCommand(const ReferenceCommandOptions& options) {
-  try {
-    Scene scene;
-    if (options.scene_path.empty()) {
-      scene = makeDefaultHeadScene();
-    } else {
-      LoadOptions load_options;
-      load_options.sidecar_path = options.sidecar;
-      LoadResult loaded = loadGltfScene(options.scene_path, load_options);
-      for (const auto& w : loaded.warnings) std::cerr << "skinrender: warning: " << w << "\n";
-      scene = std::move(loaded.scene);
-    }
-    // Read the image to compare first: a wrong size should not cost minutes of reference.
-    std::vector<std::uint8_t> other;
-    if (!options.compare.empty()) {
-      int w = 0, h = 0;
-      other = readPngRgba8(options.compare, &w, &h);
-      if (w != options.width || h != options.height) {
-        throw ReferenceInputError("--compare " + options.compare + ": " + std::to_string(w) + "x" +
-                                  std::to_string(h) + " differs from --size " +
-                                  std::to_string(options.width) + "x" +
-                                  std::to_string(options.height));
-      }
-    }
-    ReferenceOptions ref;
-    ref.width = options.width;
-    ref.height = options.height;
-    if (options.spacing_mm > 0.0) ref.sample_spacing_mm = options.spacing_mm;
-    ref.cache_dir = options.cache_dir;
-    ref.use_cache = !options.no_cache;
-    const ReferenceImage image = renderReference(scene, ref);
-    for (const auto& w : image.warnings) std::cerr << "skinrender: warning: " << w << "\n";
-    try {
-      writePng(options.out, image.width, image.height, 4, image.srgb_rgba);
-    } catch (const std::runtime_error& e) {
-      throw ReferenceInputError(std::string("--out: ") + e.what());
-    }
-    std::cerr << "skinrender: wrote " << options.out << " (" << image.width << "x" << image.height
-              << ", " << image.surface_samples << " surface samples at " << ref.sample_spacing_mm
-              << " mm, "
-              << (image.from_cache ? "from the cache " + image.cache_path
-                                   : "computed in " + std::to_string(image.compute_seconds) + " s")
-              << ")\n";
-    if (!other.empty()) {
-      const ImageErrors e =
-          compareImages(other, image.srgb_rgba, image.width, image.height, 4, image.mask);
-      std::printf(
-          "compare %s against the reference over %zu head pixels: RMSE %.3f, PSNR %.2f dB, "
-          "max abs %.0f, SSIM %.4f (8-bit sRGB levels)\n",
-          options.compare.c_str(), e.pixels, e.rmse, e.psnr_db, e.max_abs_error, e.ssim);
-    }
-    return 0;
-  } catch (const ReferenceInputError& e) {
-    std::cerr << "skinrender: " << e.what() << "\n";
-    return 2;
-  } catch (const InputError& e) {
-    std::cerr << "skinrender: " << e.what() << "\n";
-    return 2;
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "skinrender: " << e.what() << "\n";
-    return 2;
+namespace {
+
+int referenceCommand(const ReferenceCommandOptions& options) {
+  Scene scene;
+  if (options.scene_path.empty()) {
+    scene = makeDefaultHeadScene();
+  } else {
+    LoadOptions load_options;
+    load_options.sidecar_path = options.sidecar;
+    LoadResult loaded = loadGltfScene(options.scene_path, load_options);
+    for (const auto& w : loaded.warnings) std::cerr << "skinrender: warning: " << w << "\n";
+    scene = std::move(loaded.scene);
   }
+  // Read the image to compare first: a wrong size should not cost minutes of reference.
+  std::vector<std::uint8_t> other;
+  if (!options.compare.empty()) {
+    int w = 0, h = 0;
+    other = readPngRgba8(options.compare, &w, &h);
+    if (w != options.width || h != options.height) {
+      throw BadOption("--compare " + options.compare + ": " + std::to_string(w) + "x" +
+                      std::to_string(h) + " differs from --size " + std::to_string(options.width) +
+                      "x" + std::to_string(options.height));
+    }
+  }
+  ReferenceOptions ref;
+  ref.width = options.width;
+  ref.height = options.height;
+  if (options.spacing_mm > 0.0) ref.sample_spacing_mm = options.spacing_mm;
+  ref.cache_dir = options.cache_dir;
+  ref.use_cache = !options.no_cache;
+  const ReferenceImage image = renderReference(scene, ref);
+  for (const auto& w : image.warnings) std::cerr << "skinrender: warning: " << w << "\n";
+  try {
+    writePng(options.out, image.width, image.height, 4, image.srgb_rgba);
+  } catch (const std::runtime_error& e) {
+    throw BadOption(std::string("--out: ") + e.what());
+  }
+  std::cerr << "skinrender: wrote " << options.out << " (" << image.width << "x" << image.height
+            << ", " << image.surface_samples << " surface samples at " << ref.sample_spacing_mm
+            << " mm, "
+            << (image.from_cache ? "from the cache " + image.cache_path
+                                 : "computed in " + std::to_string(image.compute_seconds) + " s")
+            << ")\n";
+  if (!other.empty()) {
+    const ImageErrors e =
+        compareImages(other, image.srgb_rgba, image.width, image.height, 4, image.mask);
+    std::printf(
+        "compare %s against the reference over %zu head pixels: RMSE %.3f, PSNR %.2f dB, "
+        "max abs %.0f, SSIM %.4f (8-bit sRGB levels)\n",
+        options.compare.c_str(), e.pixels, e.rmse, e.psnr_db, e.max_abs_error, e.ssim);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int runReferenceCommand(const ReferenceCommandOptions& options) {
+  return reportFailures([&] { return referenceCommand(options); });
 }
 
 }  // namespace skin

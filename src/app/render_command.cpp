@@ -1,5 +1,7 @@
 #include "render_command.hpp"
 
+#include "cli_common.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <sys/stat.h>
@@ -27,23 +29,6 @@
 namespace skin {
 namespace {
 
-// Bad option values found after parsing (they depend on the live context).
-class OptionError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
-std::string sizeValidator(std::string& text) {
-  int w = 0, h = 0;
-  char x = 0;
-  char extra = 0;
-  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X') ||
-      w < 1 || h < 1 || w > 16384 || h > 16384) {
-    return "'" + text + "' is not WIDTHxHEIGHT with each side in 1..16384 (e.g. 800x480)";
-  }
-  return "";
-}
-
 double median(std::vector<double> values) {
   if (values.empty()) return 0.0;
   std::sort(values.begin(), values.end());
@@ -55,11 +40,11 @@ void ensureDirectory(const std::string& dir) {
   struct stat info {};
   if (stat(dir.c_str(), &info) == 0) {
     if (!S_ISDIR(info.st_mode))
-      throw OptionError("--dump-dir " + dir + ": exists and is not a directory");
+      throw BadOption("--dump-dir " + dir + ": exists and is not a directory");
     return;
   }
   if (mkdir(dir.c_str(), 0755) != 0) {
-    throw OptionError("--dump-dir " + dir + ": cannot create (" + std::strerror(errno) + ")");
+    throw BadOption("--dump-dir " + dir + ": cannot create (" + std::strerror(errno) + ")");
   }
 }
 
@@ -101,7 +86,7 @@ void addRenderOptions(CLI::App& command, RenderOptions* o) {
             }
           },
           "Output size WIDTHxHEIGHT")
-      ->check(CLI::Validator(sizeValidator, "WxH"))
+      ->check(sizeValidator())
       ->default_str("from the board: 800x480 on generic-mesa");
   command
       .add_option("--lightmap", o->settings.light_map_size,
@@ -233,244 +218,236 @@ PlatformChoice platformFor(const RenderOptions& options, const BoardConfig& boar
 
 }  // namespace
 
-int runRender(const RenderOptions& options) {
+namespace {
+
+int renderCommand(const RenderOptions& options) {
+  BoardConfig board = resolveBoardConfig(options.board);
+  if (!options.quality.empty()) board.preset(options.quality);  // bad names fail before GL
+  std::vector<std::string> attempts;
+  std::unique_ptr<GlContext> context;
   try {
-    BoardConfig board = resolveBoardConfig(options.board);
-    if (!options.quality.empty()) board.preset(options.quality);  // bad names fail before GL
-    std::vector<std::string> attempts;
-    std::unique_ptr<GlContext> context;
-    try {
-      context = createHeadlessContext(platformFor(options, board), &attempts);
-    } catch (const PlatformError& e) {
-      for (const auto& line : attempts) std::cerr << "skinrender: tried " << line << "\n";
-      std::cerr << "skinrender: " << e.what() << "\n";
-      return 1;
-    }
-    if (options.verbose) {
-      for (const auto& line : attempts) std::cerr << "skinrender: tried " << line << "\n";
-    }
-    const GlCapabilities caps = detectCapabilities(*context);
-    std::cerr << "skinrender: platform " << context->platformName() << " (" << context->detail()
-              << "), GL_RENDERER " << caps.renderer << ", " << caps.version << "\n";
-
-    GpuLimits limits;
-    limits.max_texture_size = caps.max_texture_size;
-    limits.float_render_targets = caps.half_float_render_targets;
-    limits.renderer = caps.renderer;
-    for (const auto& w : fitBoardToLimits(&board, limits)) {
-      std::cerr << "skinrender: warning: " << w << "\n";
-    }
-
-    // The quality: --quality, else the switch's position, else the board's default.
-    SimulatedClock clock;
-    std::unique_ptr<QualitySwitch> quality_switch;
-    std::string preset_name = board.default_preset;
-    if (!options.quality.empty()) {
-      preset_name = board.preset(options.quality).name;
-      if (board.quality_switch.enabled || !options.gpio_script.empty()) {
-        std::cerr << "skinrender: --quality " << preset_name
-                  << " overrides the quality switch (not read)\n";
-      }
-    } else if (!options.gpio_script.empty() || board.quality_switch.enabled) {
-      std::unique_ptr<GpioLineSource> source;
-      int64_t start_ns = 0;
-      if (!options.gpio_script.empty()) {
-        if (!board.quality_switch.enabled) {
-          throw OptionError("--gpio-script " + options.gpio_script + ": board " + board.name +
-                            " has no quality switch wired");
-        }
-        try {
-          source = loadScriptedLineSource(options.gpio_script, &clock);
-        } catch (const std::invalid_argument& e) {
-          throw OptionError(std::string("--gpio-script ") + e.what());
-        }
-      } else {
-        source = makeSystemLineSource();
-        start_ns = monotonicNowNs();
-      }
-      quality_switch = std::make_unique<QualitySwitch>(board, std::move(source), start_ns);
-      for (const auto& w : quality_switch->takeWarnings()) {
-        std::cerr << "skinrender: warning: " << w << "\n";
-      }
-      preset_name = quality_switch->currentPreset();
-    }
-    RenderSettings settings = settingsFor(options, board, board.preset(preset_name));
-    std::cerr << "skinrender: board " << board.name << ", preset " << preset_name << "\n";
-    if (settings.light_map_size > caps.max_texture_size) {
-      throw OptionError("--lightmap " + std::to_string(settings.light_map_size) +
-                        ": larger than this context's GL_MAX_TEXTURE_SIZE " +
-                        std::to_string(caps.max_texture_size));
-    }
-    if (settings.shadow_map_size > caps.max_texture_size) {
-      throw OptionError("--shadow-map " + std::to_string(settings.shadow_map_size) +
-                        ": larger than GL_MAX_TEXTURE_SIZE " +
-                        std::to_string(caps.max_texture_size));
-    }
-    if (settings.width > caps.max_renderbuffer_size ||
-        settings.height > caps.max_renderbuffer_size) {
-      throw OptionError(
-          "--size " + std::to_string(settings.width) + "x" + std::to_string(settings.height) +
-          ": larger than GL_MAX_RENDERBUFFER_SIZE " + std::to_string(caps.max_renderbuffer_size));
-    }
-    if (!options.dump_dir.empty()) ensureDirectory(options.dump_dir);
-
-    Scene scene;
-    if (options.scene_path.empty()) {
-      scene = makeDefaultHeadScene();
-    } else {
-      LoadOptions load_options;
-      load_options.sidecar_path = options.sidecar;
-      LoadResult loaded = loadGltfScene(options.scene_path, load_options);
-      for (const auto& w : loaded.warnings) std::cerr << "skinrender: warning: " << w << "\n";
-      scene = std::move(loaded.scene);
-    }
-
-    if (!options.light_dir.empty()) {
-      const glm::vec3 dir(options.light_dir[0], options.light_dir[1], options.light_dir[2]);
-      if (!(glm::length(dir) > 0.0f) || !std::isfinite(glm::length(dir))) {
-        throw OptionError("--light-dir: needs a non-zero finite direction X,Y,Z");
-      }
-      auto key = std::find_if(scene.lights.begin(), scene.lights.end(),
-                              [](const DirectionalLight& l) { return l.casts_shadow; });
-      if (key == scene.lights.end()) key = scene.lights.begin();
-      if (key == scene.lights.end()) throw OptionError("--light-dir: the scene has no light");
-      key->direction = glm::normalize(dir);
-    }
-    auto renderer = std::make_unique<Renderer>(caps, scene, settings);
-    // Camera options orbit the head's centre; without them the scene's camera stays.
-    const bool orbit_camera = options.camera_distance_m > 0.0 ||
-                              options.explicit_options.count("--camera-orbit") ||
-                              options.explicit_options.count("--camera-elevation") ||
-                              options.camera_look_away || options.orbit_speed_deg != 0.0;
-    OrbitCamera orbit = orbitOf(scene.camera, renderer->headCenter());
-    if (options.camera_distance_m > 0.0) orbit.distance_m = options.camera_distance_m;
-    if (options.explicit_options.count("--camera-orbit"))
-      orbit.orbit_deg = options.camera_orbit_deg;
-    if (options.explicit_options.count("--camera-elevation")) {
-      orbit.elevation_deg = options.camera_elevation_deg;
-    }
-    orbit.look_away = options.camera_look_away;
-    if (orbit_camera) {
-      scene.camera = orbitCameraAround(renderer->headCenter(), renderer->headRadius(), orbit);
-      renderer->setCamera(scene.camera);
-    }
-    for (const auto& w : renderer->warnings()) std::cerr << "skinrender: warning: " << w << "\n";
-    std::cerr << "skinrender: light map " << renderer->lightMapFormat().name << ", plan "
-              << renderer->plan().describe() << "\n";
-    const double frame_period_ms = 1000.0 / std::max(board.target_fps, 1);
-
-    nlohmann::json frames = nlohmann::json::array();
-    std::vector<double> frame_ms;
-    std::map<std::string, std::vector<double>> pass_ms;
-    for (int f = 0; f < options.frames; ++f) {
-      const bool last = f + 1 == options.frames;
-      // A switch change takes effect at the frame boundary: the next frame is whole in the
-      // new preset, and the old preset's targets are released before the new ones exist.
-      if (quality_switch) {
-        clock.setMs(f * frame_period_ms);
-        const int64_t now = options.gpio_script.empty() ? monotonicNowNs() : clock.nowNs();
-        if (auto change = quality_switch->pollPresetChange(now)) {
-          preset_name = *change;
-          settings = settingsFor(options, board, board.preset(preset_name));
-          renderer.reset();
-          renderer = std::make_unique<Renderer>(caps, scene, settings);
-          renderer->setCamera(scene.camera);
-          std::cerr << "skinrender: frame " << f << ": quality switch selects preset "
-                    << preset_name << " (" << renderer->plan().describe() << ")\n";
-        }
-        for (const auto& w : quality_switch->takeWarnings()) {
-          std::cerr << "skinrender: warning: " << w << "\n";
-        }
-      }
-      if (options.orbit_speed_deg != 0.0 && f > 0) {
-        orbit.orbit_deg += options.orbit_speed_deg;
-        scene.camera = orbitCameraAround(renderer->headCenter(), renderer->headRadius(), orbit);
-        renderer->setCamera(scene.camera);
-      }
-      const FrameStats stats = renderer->renderFrame(last ? options.dump_dir : "");
-      nlohmann::json passes = nlohmann::json::array();
-      std::map<std::string, int> seen;
-      for (const PassTiming& p : stats.passes) {
-        passes.push_back({{"name", p.pass}, {"ms", p.ms}});
-        const int k = seen[p.pass]++;
-        pass_ms[p.pass + (p.pass == "blur" ? "#" + std::to_string(k) : "")].push_back(p.ms);
-      }
-      frames.push_back({{"frame", f},
-                        {"preset", preset_name},
-                        {"light_map_size", renderer->plan().light_map_size},
-                        {"render_target_bytes", renderer->renderTargetBytes()},
-                        {"lod", lodName(stats.lod)},
-                        {"lightmap_reused", stats.light_map_reused},
-                        {"frustum_culled", stats.frustum_culled},
-                        {"texel_fraction", stats.texel_fraction},
-                        {"equivalent_distance_m", stats.equivalent_distance_m},
-                        {"passes", passes},
-                        {"gpu_ms", stats.gpu_ms},
-                        {"cpu_ms", stats.cpu_ms}});
-      // The first frame includes shader compilation and first-use costs (as kmscube/glmark2
-      // do, it is left out of the medians when there are more frames).
-      if (f > 0 || options.frames == 1) frame_ms.push_back(stats.gpu_ms);
-    }
-    const std::vector<std::uint8_t> image = renderer->finalImageRgba8();
-    writePng(options.out, settings.width, settings.height, 4, image);
-
-    nlohmann::json summary_passes = nlohmann::json::object();
-    for (auto& [name, values] : pass_ms) {
-      if (values.size() > 1) values.erase(values.begin());
-      summary_passes[name] = median(values);
-    }
-    std::cerr << "skinrender: wrote " << options.out << " (" << settings.width << "x"
-              << settings.height << "), median frame " << median(frame_ms) << " ms ("
-              << renderer->timingMethod() << ")\n";
-    if (!options.stats_json.empty()) {
-      nlohmann::json report = {
-          {"platform", context->platformName()},
-          {"board", board.name},
-          {"preset", preset_name},
-          {"platform_detail", context->detail()},
-          {"gl_renderer", caps.renderer},
-          {"gl_version", caps.version},
-          {"light_map_format",
-           renderer->plan().light_map_size ? renderer->lightMapFormat().name : "none"},
-          {"timing_method", renderer->timingMethod()},
-          {"technique", techniqueName(settings.technique)},
-          {"size", {settings.width, settings.height}},
-          {"light_map_size", renderer->plan().light_map_size},
-          {"blur_passes", renderer->plan().count(PassKind::kBlur)},
-          {"poisson_taps", settings.poisson_taps},
-          {"plan", renderer->plan().describe()},
-          {"blur_fit_residual",
-           [&] {
-             const glm::dvec3 r = profileFitResidual(renderer->blurKernels());
-             return std::vector<double>{r.r, r.g, r.b};
-           }()},
-          {"render_target_bytes", renderer->renderTargetBytes()},
-          {"live_gl_objects", liveGlObjects()},
-          {"frames", frames},
-          {"median_frame_ms", median(frame_ms)},
-          {"median_pass_ms", summary_passes},
-      };
-      std::ofstream out(options.stats_json);
-      out << report.dump(2) << "\n";
-      if (!out) throw OptionError("--stats-json " + options.stats_json + ": cannot write");
-    }
-    return 0;
-  } catch (const OptionError& e) {
-    std::cerr << "skinrender: " << e.what() << "\n";
-    return 2;
-  } catch (const ConfigError& e) {
-    std::cerr << "skinrender: " << e.what() << "\n";
-    return 2;
-  } catch (const InputError& e) {
-    std::cerr << "skinrender: " << e.what() << "\n";
-    return 2;
-  } catch (const GlError& e) {
-    std::cerr << "skinrender: GL error: " << e.what() << "\n";
-    return 1;
-  } catch (const std::runtime_error& e) {
+    context = createHeadlessContext(platformFor(options, board), &attempts);
+  } catch (const PlatformError& e) {
+    for (const auto& line : attempts) std::cerr << "skinrender: tried " << line << "\n";
     std::cerr << "skinrender: " << e.what() << "\n";
     return 1;
   }
+  if (options.verbose) {
+    for (const auto& line : attempts) std::cerr << "skinrender: tried " << line << "\n";
+  }
+  const GlCapabilities caps = detectCapabilities(*context);
+  std::cerr << "skinrender: platform " << context->platformName() << " (" << context->detail()
+            << "), GL_RENDERER " << caps.renderer << ", " << caps.version << "\n";
+
+  GpuLimits limits;
+  limits.max_texture_size = caps.max_texture_size;
+  limits.float_render_targets = caps.half_float_render_targets;
+  limits.renderer = caps.renderer;
+  for (const auto& w : fitBoardToLimits(&board, limits)) {
+    std::cerr << "skinrender: warning: " << w << "\n";
+  }
+
+  // The quality: --quality, else the switch's position, else the board's default.
+  SimulatedClock clock;
+  std::unique_ptr<QualitySwitch> quality_switch;
+  std::string preset_name = board.default_preset;
+  if (!options.quality.empty()) {
+    preset_name = board.preset(options.quality).name;
+    if (board.quality_switch.enabled || !options.gpio_script.empty()) {
+      std::cerr << "skinrender: --quality " << preset_name
+                << " overrides the quality switch (not read)\n";
+    }
+  } else if (!options.gpio_script.empty() || board.quality_switch.enabled) {
+    std::unique_ptr<GpioLineSource> source;
+    int64_t start_ns = 0;
+    if (!options.gpio_script.empty()) {
+      if (!board.quality_switch.enabled) {
+        throw BadOption("--gpio-script " + options.gpio_script + ": board " + board.name +
+                        " has no quality switch wired");
+      }
+      try {
+        source = loadScriptedLineSource(options.gpio_script, &clock);
+      } catch (const std::invalid_argument& e) {
+        throw BadOption(std::string("--gpio-script ") + e.what());
+      }
+    } else {
+      source = makeSystemLineSource();
+      start_ns = monotonicNowNs();
+    }
+    quality_switch = std::make_unique<QualitySwitch>(board, std::move(source), start_ns);
+    for (const auto& w : quality_switch->takeWarnings()) {
+      std::cerr << "skinrender: warning: " << w << "\n";
+    }
+    preset_name = quality_switch->currentPreset();
+  }
+  RenderSettings settings = settingsFor(options, board, board.preset(preset_name));
+  std::cerr << "skinrender: board " << board.name << ", preset " << preset_name << "\n";
+  if (settings.light_map_size > caps.max_texture_size) {
+    throw BadOption("--lightmap " + std::to_string(settings.light_map_size) +
+                    ": larger than this context's GL_MAX_TEXTURE_SIZE " +
+                    std::to_string(caps.max_texture_size));
+  }
+  if (settings.shadow_map_size > caps.max_texture_size) {
+    throw BadOption("--shadow-map " + std::to_string(settings.shadow_map_size) +
+                    ": larger than GL_MAX_TEXTURE_SIZE " + std::to_string(caps.max_texture_size));
+  }
+  if (settings.width > caps.max_renderbuffer_size || settings.height > caps.max_renderbuffer_size) {
+    throw BadOption("--size " + std::to_string(settings.width) + "x" +
+                    std::to_string(settings.height) + ": larger than GL_MAX_RENDERBUFFER_SIZE " +
+                    std::to_string(caps.max_renderbuffer_size));
+  }
+  if (!options.dump_dir.empty()) ensureDirectory(options.dump_dir);
+
+  Scene scene;
+  if (options.scene_path.empty()) {
+    scene = makeDefaultHeadScene();
+  } else {
+    LoadOptions load_options;
+    load_options.sidecar_path = options.sidecar;
+    LoadResult loaded = loadGltfScene(options.scene_path, load_options);
+    for (const auto& w : loaded.warnings) std::cerr << "skinrender: warning: " << w << "\n";
+    scene = std::move(loaded.scene);
+  }
+
+  if (!options.light_dir.empty()) {
+    const glm::vec3 dir(options.light_dir[0], options.light_dir[1], options.light_dir[2]);
+    if (!(glm::length(dir) > 0.0f) || !std::isfinite(glm::length(dir))) {
+      throw BadOption("--light-dir: needs a non-zero finite direction X,Y,Z");
+    }
+    auto key = std::find_if(scene.lights.begin(), scene.lights.end(),
+                            [](const DirectionalLight& l) { return l.casts_shadow; });
+    if (key == scene.lights.end()) key = scene.lights.begin();
+    if (key == scene.lights.end()) throw BadOption("--light-dir: the scene has no light");
+    key->direction = glm::normalize(dir);
+  }
+  auto renderer = std::make_unique<Renderer>(caps, scene, settings);
+  // Camera options orbit the head's centre; without them the scene's camera stays.
+  const bool orbit_camera = options.camera_distance_m > 0.0 ||
+                            options.explicit_options.count("--camera-orbit") ||
+                            options.explicit_options.count("--camera-elevation") ||
+                            options.camera_look_away || options.orbit_speed_deg != 0.0;
+  OrbitCamera orbit = orbitOf(scene.camera, renderer->headCenter());
+  if (options.camera_distance_m > 0.0) orbit.distance_m = options.camera_distance_m;
+  if (options.explicit_options.count("--camera-orbit")) orbit.orbit_deg = options.camera_orbit_deg;
+  if (options.explicit_options.count("--camera-elevation")) {
+    orbit.elevation_deg = options.camera_elevation_deg;
+  }
+  orbit.look_away = options.camera_look_away;
+  if (orbit_camera) {
+    scene.camera = orbitCameraAround(renderer->headCenter(), renderer->headRadius(), orbit);
+    renderer->setCamera(scene.camera);
+  }
+  for (const auto& w : renderer->warnings()) std::cerr << "skinrender: warning: " << w << "\n";
+  std::cerr << "skinrender: light map " << renderer->lightMapFormat().name << ", plan "
+            << renderer->plan().describe() << "\n";
+  const double frame_period_ms = 1000.0 / std::max(board.target_fps, 1);
+
+  nlohmann::json frames = nlohmann::json::array();
+  std::vector<double> frame_ms;
+  std::map<std::string, std::vector<double>> pass_ms;
+  for (int f = 0; f < options.frames; ++f) {
+    const bool last = f + 1 == options.frames;
+    // A switch change takes effect at the frame boundary: the next frame is whole in the
+    // new preset, and the old preset's targets are released before the new ones exist.
+    if (quality_switch) {
+      clock.setMs(f * frame_period_ms);
+      const int64_t now = options.gpio_script.empty() ? monotonicNowNs() : clock.nowNs();
+      if (auto change = quality_switch->pollPresetChange(now)) {
+        preset_name = *change;
+        settings = settingsFor(options, board, board.preset(preset_name));
+        renderer.reset();
+        renderer = std::make_unique<Renderer>(caps, scene, settings);
+        renderer->setCamera(scene.camera);
+        std::cerr << "skinrender: frame " << f << ": quality switch selects preset " << preset_name
+                  << " (" << renderer->plan().describe() << ")\n";
+      }
+      for (const auto& w : quality_switch->takeWarnings()) {
+        std::cerr << "skinrender: warning: " << w << "\n";
+      }
+    }
+    if (options.orbit_speed_deg != 0.0 && f > 0) {
+      orbit.orbit_deg += options.orbit_speed_deg;
+      scene.camera = orbitCameraAround(renderer->headCenter(), renderer->headRadius(), orbit);
+      renderer->setCamera(scene.camera);
+    }
+    const FrameStats stats = renderer->renderFrame(last ? options.dump_dir : "");
+    nlohmann::json passes = nlohmann::json::array();
+    std::map<std::string, int> seen;
+    for (const PassTiming& p : stats.passes) {
+      passes.push_back({{"name", p.pass}, {"ms", p.ms}});
+      const int k = seen[p.pass]++;
+      pass_ms[p.pass + (p.pass == "blur" ? "#" + std::to_string(k) : "")].push_back(p.ms);
+    }
+    frames.push_back({{"frame", f},
+                      {"preset", preset_name},
+                      {"light_map_size", renderer->plan().light_map_size},
+                      {"render_target_bytes", renderer->renderTargetBytes()},
+                      {"lod", lodName(stats.lod)},
+                      {"lightmap_reused", stats.light_map_reused},
+                      {"frustum_culled", stats.frustum_culled},
+                      {"texel_fraction", stats.texel_fraction},
+                      {"equivalent_distance_m", stats.equivalent_distance_m},
+                      {"passes", passes},
+                      {"gpu_ms", stats.gpu_ms},
+                      {"cpu_ms", stats.cpu_ms}});
+    // The first frame includes shader compilation and first-use costs (as kmscube/glmark2
+    // do, it is left out of the medians when there are more frames).
+    if (f > 0 || options.frames == 1) frame_ms.push_back(stats.gpu_ms);
+  }
+  const std::vector<std::uint8_t> image = renderer->finalImageRgba8();
+  try {
+    writePng(options.out, settings.width, settings.height, 4, image);
+  } catch (const std::runtime_error& e) {
+    throw BadOption(std::string("--out: ") + e.what());
+  }
+
+  nlohmann::json summary_passes = nlohmann::json::object();
+  for (auto& [name, values] : pass_ms) {
+    if (values.size() > 1) values.erase(values.begin());
+    summary_passes[name] = median(values);
+  }
+  std::cerr << "skinrender: wrote " << options.out << " (" << settings.width << "x"
+            << settings.height << "), median frame " << median(frame_ms) << " ms ("
+            << renderer->timingMethod() << ")\n";
+  if (!options.stats_json.empty()) {
+    nlohmann::json report = {
+        {"platform", context->platformName()},
+        {"board", board.name},
+        {"preset", preset_name},
+        {"platform_detail", context->detail()},
+        {"gl_renderer", caps.renderer},
+        {"gl_version", caps.version},
+        {"light_map_format",
+         renderer->plan().light_map_size ? renderer->lightMapFormat().name : "none"},
+        {"timing_method", renderer->timingMethod()},
+        {"technique", techniqueName(settings.technique)},
+        {"size", {settings.width, settings.height}},
+        {"light_map_size", renderer->plan().light_map_size},
+        {"blur_passes", renderer->plan().count(PassKind::kBlur)},
+        {"poisson_taps", settings.poisson_taps},
+        {"plan", renderer->plan().describe()},
+        {"blur_fit_residual",
+         [&] {
+           const glm::dvec3 r = profileFitResidual(renderer->blurKernels());
+           return std::vector<double>{r.r, r.g, r.b};
+         }()},
+        {"render_target_bytes", renderer->renderTargetBytes()},
+        {"live_gl_objects", liveGlObjects()},
+        {"frames", frames},
+        {"median_frame_ms", median(frame_ms)},
+        {"median_pass_ms", summary_passes},
+    };
+    std::ofstream out(options.stats_json);
+    out << report.dump(2) << "\n";
+    if (!out) throw BadOption("--stats-json " + options.stats_json + ": cannot write");
+  }
+  return 0;
+}
+
+}  // namespace
+
+int runRender(const RenderOptions& options) {
+  return reportFailures([&] { return renderCommand(options); });
 }
 
 }  // namespace skin
