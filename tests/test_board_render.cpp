@@ -4,6 +4,8 @@
 // switch cannot be opened (no GPIO chip here) warns once, keeps its default preset and renders.
 #include <gtest/gtest.h>
 
+#include "sanitizer.hpp"
+
 #include <unistd.h>
 #ifdef __GLIBC__
 #include <malloc.h>
@@ -367,7 +369,9 @@ TEST_F(PresetSwitchTest, SwitchingEveryFiveFramesLeaksNoGlObjectsOrMemory) {
         "%d..%d (growth %.2f MiB, max %.1f MiB)\n",
         name.c_str(), median(early), early_from, late_from - 1, median(late), late_from,
         kFrames - 1, growth, *std::max_element(late.begin(), late.end()));
-    EXPECT_LT(growth, kMaxGrowthMiB) << "after leaving preset " << name;
+    if (!test::underAddressSanitizer()) {  // see sanitizer.hpp: ASan's quarantine stays resident
+      EXPECT_LT(growth, kMaxGrowthMiB) << "after leaving preset " << name;
+    }
   }
   std::printf("peak resident over frames %d..%d: %.1f MiB\n", late_from, kFrames - 1,
               rss_peak_late);

@@ -3,11 +3,13 @@
 // an unwritable dump directory costs one warning and no frames; SIGTERM ends the loop after
 // the frame with everything released.
 #include <gtest/gtest.h>
+
 #include <signal.h>
 #include <sys/mount.h>
 #include <sys/stat.h>
 #include <unistd.h>
 #include <nlohmann/json.hpp>
+#include "sanitizer.hpp"
 
 #include <atomic>
 #include <cmath>
@@ -252,7 +254,9 @@ TEST_F(KioskTest, SoakGrowsNeitherGlObjectsNorResidentMemory) {
   // llvmpipe caches, not a slope); a leak of 1.6 KiB per frame would pass 4 MiB by frame 2750.
   const double growth_mib =
       (static_cast<double>(rss_end) - static_cast<double>(rss_warm)) / 1048576.0;
-  EXPECT_LT(growth_mib, 4.0);
+  if (!test::underAddressSanitizer()) {  // see sanitizer.hpp: ASan's quarantine stays resident
+    EXPECT_LT(growth_mib, 4.0);
+  }
   std::printf(
       "soak: %d frames, preset changes %d, LOD frames near/medium/far %lld/%lld/%lld, "
       "reused %lld; RSS warm-up (frame %d) %.1f MiB, end (frame %d) %.1f MiB; live GL "
