@@ -18,7 +18,7 @@ CXX=${CXX:-clang++}
 mkdir -p "$WORK/obj" "$WORK/corpus" "$WORK/seeds" "$WORK/artifacts"
 
 FLAGS="-std=c++17 -g -O1 -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=undefined -I$ROOT/src $(pkg-config --cflags stb)"
-SRCS="gltf_loader mesh_tools gltf_writer"
+SRCS="gltf_loader mesh_tools gltf_writer default_head"
 
 for s in $SRCS; do
   $CXX $FLAGS -fsanitize=fuzzer-no-link -c "$ROOT/src/scene/$s.cpp" -o "$WORK/obj/$s.o"
