@@ -99,15 +99,7 @@ class ProgressBar {
 }  // namespace
 
 void addBenchOptions(CLI::App& command, BenchCommandOptions* o) {
-  static const std::map<std::string, PlatformChoice> kPlatforms = {
-      {"auto", PlatformChoice::kAuto},
-      {"egl", PlatformChoice::kEgl},
-      {"osmesa", PlatformChoice::kOsMesa}};
-  command
-      .add_option("--platform", o->platform,
-                  "Headless platform: auto (EGL, then OSMesa), egl, osmesa")
-      ->transform(CLI::CheckedTransformer(kPlatforms, CLI::ignore_case))
-      ->default_str("auto");
+  addPlatformOption(command, &o->platform);
   command
       .add_option("--board", o->board,
                   "Board config: a shipped board name (see `skinrender boards`) or a JSON file")
@@ -285,16 +277,7 @@ int benchCommand(const BenchCommandOptions& options) {
     if (board.egl_platform == EglPlatformPreference::kEgl) platform = PlatformChoice::kEgl;
     if (board.egl_platform == EglPlatformPreference::kOsmesa) platform = PlatformChoice::kOsMesa;
   }
-  Scene scene;
-  if (options.scene_path.empty()) {
-    scene = makeDefaultHeadScene();
-  } else {
-    LoadOptions load_options;
-    load_options.sidecar_path = options.sidecar;
-    LoadResult loaded = loadGltfScene(options.scene_path, load_options);
-    for (const auto& w : loaded.warnings) std::cerr << "skinrender: warning: " << w << "\n";
-    scene = std::move(loaded.scene);
-  }
+  Scene scene = loadSceneOrDefault(options.scene_path, options.sidecar);
   std::vector<std::string> attempts;
   std::unique_ptr<GlContext> context;
   try {

@@ -6,6 +6,8 @@
 #include "config/board_config.hpp"
 #include "gl/gl.hpp"
 #include "gl_context.hpp"
+#include "scene/default_head.hpp"
+#include "scene/gltf_loader.hpp"
 #include "scene/input_error.hpp"
 
 namespace skin {
@@ -31,6 +33,27 @@ CLI::Validator sizeValidator() {
                    : "'" + text + "' is not WIDTHxHEIGHT with each side in 1..16384 (e.g. 800x480)";
       },
       "WxH");
+}
+
+void addPlatformOption(CLI::App& command, PlatformChoice* platform) {
+  static const std::map<std::string, PlatformChoice> kPlatforms = {
+      {"auto", PlatformChoice::kAuto},
+      {"egl", PlatformChoice::kEgl},
+      {"osmesa", PlatformChoice::kOsMesa}};
+  command
+      .add_option("--platform", *platform,
+                  "Headless platform: auto (EGL, then OSMesa), egl, osmesa")
+      ->transform(CLI::CheckedTransformer(kPlatforms, CLI::ignore_case))
+      ->default_str("auto");
+}
+
+Scene loadSceneOrDefault(const std::string& path, const std::string& sidecar) {
+  if (path.empty()) return makeDefaultHeadScene();
+  LoadOptions load_options;
+  load_options.sidecar_path = sidecar;
+  LoadResult loaded = loadGltfScene(path, load_options);
+  for (const auto& w : loaded.warnings) std::cerr << "skinrender: warning: " << w << "\n";
+  return std::move(loaded.scene);
 }
 
 int reportFailures(const std::function<int()>& command) {

@@ -8,6 +8,9 @@
 #include <stdexcept>
 #include <string>
 
+#include "gl_context.hpp"
+#include "scene/scene.hpp"
+
 namespace skin {
 
 // Bad input found after parsing (an option value the live context rejects, a file that cannot
@@ -20,6 +23,13 @@ class BadOption : public std::invalid_argument {
 // "800x480" (or "800X480"), each side in 1..16384.
 bool parseSize(const std::string& text, int* width, int* height);
 CLI::Validator sizeValidator();
+
+// --platform auto|egl|osmesa, the same for every subcommand that opens a context.
+void addPlatformOption(CLI::App& command, PlatformChoice* platform);
+
+// The built-in head when `path` is empty, else the glTF file (with its side-car); the loader's
+// warnings go to stderr, one line each. Throws InputError for a bad file.
+Scene loadSceneOrDefault(const std::string& path, const std::string& sidecar);
 
 // Runs `command` and turns every exception into one line and an exit code: 2 for bad input
 // (BadOption and other std::invalid_argument, board ConfigError, glTF InputError), 1 for GL,

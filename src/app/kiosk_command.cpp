@@ -1,5 +1,7 @@
 #include "kiosk_command.hpp"
 
+#include "cli_common.hpp"
+
 #include <cstdlib>
 
 #include "kiosk_signals.hpp"
@@ -7,10 +9,6 @@
 namespace skin {
 
 void addKioskOptions(CLI::App& command, KioskOptions* o) {
-  static const std::map<std::string, PlatformChoice> kPlatforms = {
-      {"auto", PlatformChoice::kAuto},
-      {"egl", PlatformChoice::kEgl},
-      {"osmesa", PlatformChoice::kOsMesa}};
   command
       .add_option("--board", o->board,
                   "Board config: a shipped board name or a JSON file (re-read on SIGHUP)")
@@ -24,11 +22,7 @@ void addKioskOptions(CLI::App& command, KioskOptions* o) {
                   "display, e.g. kms:HDMI-A-1@1920x1080; default: first connected, preferred "
                   "mode)")
       ->default_str("headless");
-  command
-      .add_option("--platform", o->platform,
-                  "Headless platform: auto (EGL, then OSMesa), egl, osmesa")
-      ->transform(CLI::CheckedTransformer(kPlatforms, CLI::ignore_case))
-      ->default_str("auto");
+  addPlatformOption(command, &o->platform);
   command
       .add_option_function<std::vector<std::string>>(
           "--dump-every",

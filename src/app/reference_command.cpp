@@ -71,16 +71,7 @@ void addReferenceOptions(CLI::App& command, ReferenceCommandOptions* o) {
 namespace {
 
 int referenceCommand(const ReferenceCommandOptions& options) {
-  Scene scene;
-  if (options.scene_path.empty()) {
-    scene = makeDefaultHeadScene();
-  } else {
-    LoadOptions load_options;
-    load_options.sidecar_path = options.sidecar;
-    LoadResult loaded = loadGltfScene(options.scene_path, load_options);
-    for (const auto& w : loaded.warnings) std::cerr << "skinrender: warning: " << w << "\n";
-    scene = std::move(loaded.scene);
-  }
+  Scene scene = loadSceneOrDefault(options.scene_path, options.sidecar);
   // Read the image to compare first: a wrong size should not cost minutes of reference.
   std::vector<std::uint8_t> other;
   if (!options.compare.empty()) {

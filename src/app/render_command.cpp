@@ -51,10 +51,6 @@ void ensureDirectory(const std::string& dir) {
 }  // namespace
 
 void addRenderOptions(CLI::App& command, RenderOptions* o) {
-  static const std::map<std::string, PlatformChoice> kPlatforms = {
-      {"auto", PlatformChoice::kAuto},
-      {"egl", PlatformChoice::kEgl},
-      {"osmesa", PlatformChoice::kOsMesa}};
   static const std::map<std::string, Technique> kTechniques = {
       {"texture-space", Technique::kTextureSpace},
       {"plain", Technique::kPlain},
@@ -63,15 +59,12 @@ void addRenderOptions(CLI::App& command, RenderOptions* o) {
       {"auto", LightMapFormatPreference::kAuto},
       {"rgba16f", LightMapFormatPreference::kRgba16f},
       {"rgba8", LightMapFormatPreference::kRgba8}};
-  command
-      .add_option("--platform", o->platform,
-                  "Headless platform: auto (EGL, then OSMesa), egl, osmesa")
-      ->transform(CLI::CheckedTransformer(kPlatforms, CLI::ignore_case))
-      ->default_str("auto");
+  addPlatformOption(command, &o->platform);
   command
       .add_option("--technique", o->settings.technique,
-                  "texture-space (light map + Poisson blur) or plain (direct Lambert, the "
-                  "baseline without subsurface scattering)")
+                  "texture-space (light map + Poisson blur), plain (direct Lambert, the "
+                  "baseline without subsurface scattering) or preintegrated (Penner & "
+                  "Borshukov's curvature lookup of the same skin profile)")
       ->transform(CLI::CheckedTransformer(kTechniques, CLI::ignore_case))
       ->default_str("texture-space");
   command.add_option("--scene", o->scene_path,
@@ -298,16 +291,7 @@ int renderCommand(const RenderOptions& options) {
   }
   if (!options.dump_dir.empty()) ensureDirectory(options.dump_dir);
 
-  Scene scene;
-  if (options.scene_path.empty()) {
-    scene = makeDefaultHeadScene();
-  } else {
-    LoadOptions load_options;
-    load_options.sidecar_path = options.sidecar;
-    LoadResult loaded = loadGltfScene(options.scene_path, load_options);
-    for (const auto& w : loaded.warnings) std::cerr << "skinrender: warning: " << w << "\n";
-    scene = std::move(loaded.scene);
-  }
+  Scene scene = loadSceneOrDefault(options.scene_path, options.sidecar);
 
   if (!options.light_dir.empty()) {
     const glm::vec3 dir(options.light_dir[0], options.light_dir[1], options.light_dir[2]);
