@@ -1,7 +1,8 @@
 // The kiosk loop: what a board running for months needs. Pose keys interpolate linearly; a
 // soak with preset switches and LOD crossings grows neither GL objects nor resident memory;
 // an unwritable dump directory costs one warning and no frames; SIGTERM ends the loop after
-// the frame with everything released.
+// the frame with everything released; SIGHUP re-reads the board file at the next frame, and a
+// broken file costs one warning and changes nothing.
 #include <gtest/gtest.h>
 
 #include <signal.h>
@@ -11,7 +12,9 @@
 #include <nlohmann/json.hpp>
 #include "sanitizer.hpp"
 
+#include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -115,7 +118,7 @@ class KioskTest : public ::testing::Test {
             ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
-    writeBoard();
+    writeBoard(testBoard());
   }
   void TearDown() override {
     if (!dir_.empty()) fs::remove_all(dir_);
@@ -123,7 +126,7 @@ class KioskTest : public ::testing::Test {
 
   // generic-mesa at a size llvmpipe runs in a few ms: 96x64, 64-texel light maps, and
   // a two-line switch whose four positions select low, medium, high, medium.
-  void writeBoard() {
+  nlohmann::json testBoard() const {
     std::ifstream in(std::string(SKIN_SOURCE_DIR) + "/board_configs/generic-mesa.json");
     nlohmann::json board = nlohmann::json::parse(in);
     board["name"] = "kiosk-test";
@@ -146,7 +149,23 @@ class KioskTest : public ::testing::Test {
     board["quality_switch"]["enabled"] = true;
     board["quality_switch"]["lines"] = {17, 18};
     board["quality_switch"]["positions"] = {"low", "medium", "high", "medium"};
-    std::ofstream((dir_ / "board.json").string()) << board.dump(2);
+    return board;
+  }
+
+  // The test board with its switch disabled, so `default_preset` is the preset that runs.
+  nlohmann::json switchlessBoard(const std::string& default_preset, int target_fps) const {
+    nlohmann::json board = testBoard();
+    board["quality_switch"]["enabled"] = false;
+    board["default_preset"] = default_preset;
+    board["target_fps"] = target_fps;
+    return board;
+  }
+
+  // Written whole and renamed into place, as a deployment tool replaces a board file.
+  void writeBoard(const nlohmann::json& board) { writeBoardText(board.dump(2)); }
+  void writeBoardText(const std::string& text) {
+    std::ofstream((dir_ / "board.json.new").string()) << text;
+    fs::rename(dir_ / "board.json.new", dir_ / "board.json");
   }
 
   // Every 100 frames (at 30 fps) the switch moves to the next position: 0, 1, 2, 3, 0, ...
@@ -428,6 +447,230 @@ TEST_F(KioskTest, SigtermEndsTheLoopAfterTheFrameAndReleasesEverything) {
   EXPECT_LT(report.frames, 100);
   EXPECT_GT(live_during, baseline);
   EXPECT_EQ(liveGlObjects(), baseline);
+}
+
+// --- SIGHUP: the board file again, at the next frame boundary ------------------------------
+// The tests raise() the signal from inside a frame: raise() runs the handler on this thread
+// before it returns, so the frame the reload lands on is known.
+
+// The preset a frame ran, told apart by the test board's presets at the near LOD these tests
+// stay at: low has 64-texel shadows, high two blur passes, medium one.
+std::string presetOfFrame(const Renderer& r) {
+  const FramePlan& plan = r.plan();
+  if (plan.shadow_map_size == 64) return "low";
+  return plan.count(PassKind::kBlur) == 2 ? "high" : "medium";
+}
+
+std::vector<std::string> warningLines(const std::vector<std::string>& lines) {
+  std::vector<std::string> warnings;
+  for (const auto& l : lines) {
+    if (l.find("warning:") != std::string::npos) warnings.push_back(l);
+  }
+  return warnings;
+}
+
+int linesContaining(const std::vector<std::string>& lines, const std::string& text) {
+  return static_cast<int>(std::count_if(lines.begin(), lines.end(), [&](const std::string& l) {
+    return l.find(text) != std::string::npos;
+  }));
+}
+
+nlohmann::json readJsonFile(const fs::path& path) {
+  std::ifstream in(path.string());
+  return nlohmann::json::parse(in);
+}
+
+TEST_F(KioskTest, SighupRereadsTheBoardFileAtTheNextFrame) {
+  writeBoard(switchlessBoard("low", 30));
+  KioskOptions o = smallKiosk();
+  o.frames = 30;
+  o.stats_json = (dir_ / "stats.json").string();
+  const int baseline = liveGlObjects();
+  KioskSignalHandlers handlers;
+  KioskHooks hooks;
+  std::vector<std::string> lines;
+  hooks.log = [&](const std::string& line) { lines.push_back(line); };
+  hooks.stop = &kioskSignals().stop;
+  hooks.reload = &kioskSignals().reload;
+  hooks.before_frame = [&](std::int64_t f) {
+    if (f == 10) {
+      writeBoard(switchlessBoard("high", 60));
+      raise(SIGHUP);
+    }
+  };
+  std::vector<std::string> presets;
+  hooks.on_frame = [&](std::int64_t, const Renderer& r, const FrameStats&) {
+    presets.push_back(presetOfFrame(r));
+  };
+  KioskReport report;
+  ASSERT_EQ(runKioskLoop(o, hooks, &report), 0);
+  EXPECT_EQ(report.frames, 30);
+  EXPECT_FALSE(report.stopped);
+  EXPECT_EQ(report.reloads, 1);
+  EXPECT_EQ(report.preset, "high");
+  // Frame 10 finishes on the board it started with; frame 11 is the first on the new one.
+  ASSERT_EQ(presets.size(), 30u);
+  EXPECT_EQ(std::count(presets.begin(), presets.begin() + 11, "low"), 11);
+  EXPECT_EQ(std::count(presets.begin() + 11, presets.end(), "high"), 19);
+  EXPECT_EQ(linesContaining(lines, "frame 11: SIGHUP: re-read"), 1);
+  EXPECT_TRUE(warningLines(lines).empty()) << warningLines(lines).front();
+  const nlohmann::json stats = readJsonFile(dir_ / "stats.json");
+  EXPECT_EQ(stats["target_fps"], 60);
+  EXPECT_EQ(stats["preset"], "high");
+  EXPECT_EQ(stats["reloads"], 1);
+  EXPECT_EQ(liveGlObjects(), baseline);
+}
+
+TEST_F(KioskTest, SighupWithABrokenBoardFileWarnsOnceAndKeepsTheBoardInUse) {
+  writeBoard(switchlessBoard("low", 30));
+  KioskOptions o = smallKiosk();
+  o.frames = 30;
+  o.stats_json = (dir_ / "stats.json").string();
+  KioskSignalHandlers handlers;
+  KioskHooks hooks;
+  std::vector<std::string> lines;
+  hooks.log = [&](const std::string& line) { lines.push_back(line); };
+  hooks.stop = &kioskSignals().stop;
+  hooks.reload = &kioskSignals().reload;
+  std::size_t warnings_after_first = 0;
+  hooks.before_frame = [&](std::int64_t f) {
+    if (f == 5) {  // cut off mid-write: not JSON
+      writeBoardText("{\"name\": \"kiosk-test\", \"target_fps\": 6");
+      raise(SIGHUP);
+    }
+    if (f == 10) warnings_after_first = warningLines(lines).size();
+    if (f == 15) {  // JSON, but not a board: the default preset names none of its presets
+      writeBoard(switchlessBoard("ultra", 60));
+      raise(SIGHUP);
+    }
+  };
+  std::vector<std::string> presets;
+  hooks.on_frame = [&](std::int64_t, const Renderer& r, const FrameStats&) {
+    presets.push_back(presetOfFrame(r));
+  };
+  KioskReport report;
+  ASSERT_EQ(runKioskLoop(o, hooks, &report), 0);
+  EXPECT_EQ(report.frames, 30);
+  EXPECT_EQ(report.recoveries, 0);
+  EXPECT_EQ(report.reloads, 0);
+  EXPECT_EQ(report.preset, "low");
+  EXPECT_EQ(std::count(presets.begin(), presets.end(), "low"), 30);
+  const auto warnings = warningLines(lines);
+  EXPECT_EQ(warnings_after_first, 1u);
+  ASSERT_EQ(warnings.size(), 2u);
+  for (const auto& w : warnings) {
+    EXPECT_NE(w.find("SIGHUP: " + (dir_ / "board.json").string()), std::string::npos) << w;
+    EXPECT_NE(w.find("keeping the board config in use"), std::string::npos) << w;
+  }
+  EXPECT_NE(warnings[0].find("parse error"), std::string::npos) << warnings[0];
+  EXPECT_NE(warnings[1].find("default_preset"), std::string::npos) << warnings[1];
+  EXPECT_EQ(linesContaining(lines, "re-read"), 0);
+  const nlohmann::json stats = readJsonFile(dir_ / "stats.json");
+  EXPECT_EQ(stats["target_fps"], 30);
+  EXPECT_EQ(stats["preset"], "low");
+}
+
+// A reload that would leave --gpio-script with no switch to drive is refused whole: the
+// switch in use keeps selecting presets.
+TEST_F(KioskTest, SighupThatDropsTheSwitchKeepsTheSwitchInUse) {
+  KioskOptions o = smallKiosk();
+  o.frames = 150;
+  o.gpio_script = writeSwitchScript(150);  // low, and medium from frame 100
+  KioskSignalHandlers handlers;
+  KioskHooks hooks;
+  std::vector<std::string> lines;
+  hooks.log = [&](const std::string& line) { lines.push_back(line); };
+  hooks.stop = &kioskSignals().stop;
+  hooks.reload = &kioskSignals().reload;
+  hooks.before_frame = [&](std::int64_t f) {
+    if (f == 20) {
+      nlohmann::json board = testBoard();
+      board["quality_switch"]["enabled"] = false;
+      writeBoard(board);
+      raise(SIGHUP);
+    }
+  };
+  std::vector<std::string> presets;
+  hooks.on_frame = [&](std::int64_t, const Renderer& r, const FrameStats&) {
+    presets.push_back(presetOfFrame(r));
+  };
+  KioskReport report;
+  ASSERT_EQ(runKioskLoop(o, hooks, &report), 0);
+  EXPECT_EQ(report.frames, 150);
+  EXPECT_EQ(report.reloads, 0);
+  const auto warnings = warningLines(lines);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("no quality switch wired"), std::string::npos) << warnings[0];
+  EXPECT_NE(warnings[0].find("keeping the board config in use"), std::string::npos);
+  EXPECT_EQ(report.preset_changes, 1);
+  EXPECT_EQ(report.preset, "medium");
+  ASSERT_EQ(presets.size(), 150u);
+  EXPECT_EQ(presets[99], "low");
+  EXPECT_EQ(presets[149], "medium");
+}
+
+// The frame rate is part of the board: after a reload to a faster target the loop paces to it.
+TEST_F(KioskTest, SighupToAFasterTargetFpsPacesTheFollowingFrames) {
+  writeBoard(switchlessBoard("low", 1));
+  KioskOptions o = smallKiosk();
+  o.pace = true;
+  o.frames = 8;
+  KioskSignalHandlers handlers;
+  KioskHooks hooks;
+  hooks.log = [](const std::string&) {};
+  hooks.stop = &kioskSignals().stop;
+  hooks.reload = &kioskSignals().reload;
+  hooks.before_frame = [&](std::int64_t f) {
+    if (f == 0) {
+      writeBoard(switchlessBoard("low", 240));
+      raise(SIGHUP);
+    }
+  };
+  KioskReport report;
+  const auto start = std::chrono::steady_clock::now();
+  ASSERT_EQ(runKioskLoop(o, hooks, &report), 0);
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_EQ(report.frames, 8);
+  EXPECT_EQ(report.reloads, 1);
+  // Frame 0 keeps its 1 s period; at 1 fps the other seven would take 7 s more, at 240 fps
+  // they take their render time.
+  EXPECT_GE(wall_s, 0.95);
+  EXPECT_LT(wall_s, 3.0);
+}
+
+// With the frame clock, time goes on from the reload at the new rate instead of jumping to
+// frame / new_fps: the camera keeps orbiting forwards at the same speed in degrees per second.
+TEST_F(KioskTest, SighupToANewTargetFpsKeepsTheFrameClockContinuous) {
+  writeBoard(switchlessBoard("low", 30));
+  KioskOptions o = smallKiosk();
+  o.frames = 20;
+  o.orbit_speed_deg_s = 30.0;  // 1 degree a frame at 30 fps, 0.5 at 60
+  KioskSignalHandlers handlers;
+  KioskHooks hooks;
+  hooks.log = [](const std::string&) {};
+  hooks.stop = &kioskSignals().stop;
+  hooks.reload = &kioskSignals().reload;
+  hooks.before_frame = [&](std::int64_t f) {
+    if (f == 10) {
+      writeBoard(switchlessBoard("low", 60));
+      raise(SIGHUP);
+    }
+  };
+  std::vector<double> orbit_deg;
+  hooks.on_frame = [&](std::int64_t, const Renderer& r, const FrameStats&) {
+    const glm::dvec3 eye = glm::dvec3(r.camera().position) - r.headCenter();
+    orbit_deg.push_back(glm::degrees(std::atan2(eye.x, eye.z)));
+  };
+  KioskReport report;
+  ASSERT_EQ(runKioskLoop(o, hooks, &report), 0);
+  EXPECT_EQ(report.reloads, 1);
+  ASSERT_EQ(orbit_deg.size(), 20u);
+  const double direction = orbit_deg[1] > orbit_deg[0] ? 1.0 : -1.0;
+  for (std::size_t i = 1; i < orbit_deg.size(); ++i) {
+    const double step = direction * (orbit_deg[i] - orbit_deg[i - 1]);
+    EXPECT_NEAR(step, i <= 11 ? 1.0 : 0.5, 0.01) << "frame " << i;
+  }
 }
 
 TEST_F(KioskTest, NoDrmDeviceIsOneClearErrorAndExitCodeTwo) {

@@ -133,34 +133,34 @@ class KioskLoop {
         break;
       }
     }
-    openSwitch();
+    period_ = framePeriod();
+    openSwitch(switchSourceFor(board_));
+  }
+
+  // Where `board`'s quality switch is read from: null when none is (--quality, or no switch
+  // wired). Throws before the switch in use is touched, so a refused reload keeps it.
+  std::unique_ptr<GpioLineSource> switchSourceFor(const BoardConfig& board) {
+    if (!o_.quality.empty()) return nullptr;
+    if (o_.gpio_script.empty()) {
+      return board.quality_switch.enabled ? makeSystemLineSource() : nullptr;
+    }
+    if (!board.quality_switch.enabled) {
+      throw BadInput("--gpio-script " + o_.gpio_script + ": board " + board.name +
+                     " has no quality switch wired");
+    }
+    try {
+      return loadScriptedLineSource(o_.gpio_script, &switch_clock_);
+    } catch (const std::invalid_argument& e) {
+      throw BadInput(std::string("--gpio-script ") + e.what());
+    }
   }
 
   // The preset: --quality, else the switch's position, else the board's default.
-  void openSwitch() {
+  void openSwitch(std::unique_ptr<GpioLineSource> source) {
     quality_switch_.reset();  // releases the GPIO lines before they are requested again
-    preset_ = board_.default_preset;
-    if (!o_.quality.empty()) {
-      preset_ = board_.preset(o_.quality).name;
-      return;
-    }
-    if (o_.gpio_script.empty() && !board_.quality_switch.enabled) return;
-    std::unique_ptr<GpioLineSource> source;
-    std::int64_t start_ns = 0;
-    if (!o_.gpio_script.empty()) {
-      if (!board_.quality_switch.enabled) {
-        throw BadInput("--gpio-script " + o_.gpio_script + ": board " + board_.name +
-                       " has no quality switch wired");
-      }
-      try {
-        source = loadScriptedLineSource(o_.gpio_script, &switch_clock_);
-      } catch (const std::invalid_argument& e) {
-        throw BadInput(std::string("--gpio-script ") + e.what());
-      }
-    } else {
-      source = makeSystemLineSource();
-      start_ns = monotonicNowNs();
-    }
+    preset_ = o_.quality.empty() ? board_.default_preset : board_.preset(o_.quality).name;
+    if (!source) return;
+    const std::int64_t start_ns = o_.gpio_script.empty() ? monotonicNowNs() : switch_clock_.nowNs();
     quality_switch_ = std::make_unique<QualitySwitch>(board_, std::move(source), start_ns);
     for (const auto& w : quality_switch_->takeWarnings()) warn(w);
     preset_ = quality_switch_->currentPreset();
@@ -176,12 +176,7 @@ class KioskLoop {
       log("skinrender: kiosk on " + std::string(gpu_.display->context().platformName()) + " (" +
           gpu_.display->context().detail() + "), GL_RENDERER " + gpu_.caps.renderer);
     }
-    fitted_ = board_;
-    GpuLimits limits;
-    limits.max_texture_size = gpu_.caps.max_texture_size;
-    limits.float_render_targets = gpu_.caps.half_float_render_targets;
-    limits.renderer = gpu_.caps.renderer;
-    const auto fit_warnings = fitBoardToLimits(&fitted_, limits);
+    const auto fit_warnings = fitBoard();
     if (first) {
       for (const auto& w : fit_warnings) warn(w);
     }
@@ -191,6 +186,16 @@ class KioskLoop {
           std::to_string(width_) + "x" + std::to_string(height_) + ", target " +
           std::to_string(board_.target_fps) + " fps, output " + o_.output);
     }
+  }
+
+  // The board, lowered to what this context can run.
+  std::vector<std::string> fitBoard() {
+    fitted_ = board_;
+    GpuLimits limits;
+    limits.max_texture_size = gpu_.caps.max_texture_size;
+    limits.float_render_targets = gpu_.caps.half_float_render_targets;
+    limits.renderer = gpu_.caps.renderer;
+    return fitBoardToLimits(&fitted_, limits);
   }
 
   void buildRenderer() {
@@ -208,8 +213,19 @@ class KioskLoop {
     last_light_ = glm::vec3(0.0f);  // the new renderer gets the lights on its first frame
   }
 
+  Clock::duration framePeriod() const {
+    return std::chrono::duration_cast<Clock::duration>(
+        std::chrono::duration<double>(1.0 / std::max(board_.target_fps, 1)));
+  }
+
+  // Simulated time: frames at the board's target_fps, counted from the last change of rate.
+  double frameClockS(std::int64_t frame) const {
+    return clock_origin_s_ +
+           static_cast<double>(frame - clock_origin_frame_) / std::max(board_.target_fps, 1);
+  }
+
   double motionTimeS(std::int64_t frame) const {
-    if (o_.frame_clock) return static_cast<double>(frame) / std::max(board_.target_fps, 1);
+    if (o_.frame_clock) return frameClockS(frame);
     return std::chrono::duration<double>(Clock::now() - start_).count();
   }
 
@@ -243,7 +259,7 @@ class KioskLoop {
 
   void pollSwitch(std::int64_t frame) {
     if (!quality_switch_) return;
-    switch_clock_.setMs(static_cast<double>(frame) * 1000.0 / std::max(board_.target_fps, 1));
+    switch_clock_.setMs(frameClockS(frame) * 1000.0);
     const std::int64_t now = o_.gpio_script.empty() ? monotonicNowNs() : switch_clock_.nowNs();
     if (auto change = quality_switch_->pollPresetChange(now)) {
       preset_ = *change;
@@ -255,27 +271,34 @@ class KioskLoop {
     for (const auto& w : quality_switch_->takeWarnings()) warn(w);
   }
 
+  // SIGHUP. Whatever bad input can break is checked before the board in use is touched, so a
+  // broken file costs one warning and changes nothing. A GL error while the new renderer is
+  // built reaches the frame's recovery, which brings the new board up on a fresh context.
   void reloadBoard(std::int64_t frame) {
+    BoardConfig fresh;
+    std::unique_ptr<GpioLineSource> source;
     try {
-      BoardConfig fresh = resolveBoardConfig(o_.board);
+      fresh = resolveBoardConfig(o_.board);
       if (!o_.quality.empty()) fresh.preset(o_.quality);
-      board_ = fresh;
-      openSwitch();
-      fitted_ = board_;
-      GpuLimits limits;
-      limits.max_texture_size = gpu_.caps.max_texture_size;
-      limits.float_render_targets = gpu_.caps.half_float_render_targets;
-      limits.renderer = gpu_.caps.renderer;
-      for (const auto& w : fitBoardToLimits(&fitted_, limits)) warn(w);
-      buildRenderer();
-      ++report_->reloads;
-      log("skinrender: frame " + std::to_string(frame) + ": SIGHUP: re-read " + board_.source +
-          ", preset " + preset_);
+      source = switchSourceFor(fresh);
     } catch (const ConfigError& e) {
       warn(std::string("SIGHUP: ") + e.what() + "; keeping the board config in use");
+      return;
     } catch (const BadInput& e) {
       warn(std::string("SIGHUP: ") + e.what() + "; keeping the board config in use");
+      return;
     }
+    // The frame clock goes on from now at the new rate rather than jumping to frame / new_fps.
+    clock_origin_s_ = frameClockS(frame);
+    clock_origin_frame_ = frame;
+    board_ = std::move(fresh);
+    period_ = framePeriod();
+    openSwitch(std::move(source));
+    for (const auto& w : fitBoard()) warn(w);
+    buildRenderer();
+    ++report_->reloads;
+    log("skinrender: frame " + std::to_string(frame) + ": SIGHUP: re-read " + board_.source +
+        ", preset " + preset_ + ", target " + std::to_string(board_.target_fps) + " fps");
   }
 
   // A GL error or a lost context: everything on the context goes, a new one comes up.
@@ -311,8 +334,6 @@ class KioskLoop {
   bool stopRequested() const { return h_.stop && h_.stop->load(); }
 
   int loop() {
-    const auto period = std::chrono::duration_cast<Clock::duration>(
-        std::chrono::duration<double>(1.0 / std::max(board_.target_fps, 1)));
     start_ = Clock::now();
     auto deadline = start_;
     auto window_start = start_;
@@ -320,10 +341,10 @@ class KioskLoop {
     std::int64_t window_frames = 0;
     std::int64_t frame = 0;
     while (!stopRequested() && (o_.frames == 0 || frame < o_.frames)) {
-      if (h_.reload && h_.reload->exchange(false)) reloadBoard(frame);
       const auto frame_start = Clock::now();
       FrameStats stats;
       try {
+        if (h_.reload && h_.reload->exchange(false)) reloadBoard(frame);
         pollSwitch(frame);
         if (h_.before_frame) h_.before_frame(frame);
         applyMotion(frame);
@@ -377,7 +398,7 @@ class KioskLoop {
         window_motion_start = motionTimeS(frame);
       }
       if (o_.pace && !gpu_.display->paced()) {
-        deadline += period;
+        deadline += period_;
         if (deadline < now) deadline = now;  // late: drop the lost time rather than burst
         std::this_thread::sleep_until(deadline);
       }
@@ -417,6 +438,7 @@ class KioskLoop {
         {"light_map_reused_frames", report_->reused_frames},
         {"recoveries", report_->recoveries},
         {"preset_changes", report_->preset_changes},
+        {"reloads", report_->reloads},
         {"dumps",
          {{"written", dumper_ ? dumper_->written() : 0},
           {"failed", dumper_ ? dumper_->failed() : 0}}},
@@ -471,6 +493,9 @@ class KioskLoop {
   glm::vec3 base_light_{0.0f, 0.0f, 1.0f};
   glm::vec3 last_light_{0.0f};
   Clock::time_point start_ = Clock::now();
+  Clock::duration period_{};     // of the board's target_fps
+  double clock_origin_s_ = 0.0;  // frameClockS() at clock_origin_frame_
+  std::int64_t clock_origin_frame_ = 0;
   FrameTimeHistogram total_;
   FrameTimeHistogram window_;
   LodLevel last_lod_ = LodLevel::kNear;
