@@ -5,6 +5,11 @@
 // premultiplied by coverage), so gutters never pull black into a chart. The first pass also
 // dilates: texels just outside a chart copy their nearest covered neighbours, so bilinear
 // lookups at seams in the final pass see skin, not black.
+//
+// The passes form d'Eon's sum of Gaussians: each pass's result is a stage of growing variance,
+// and the diffuse light is a weighted sum of the stages, per channel. With u_write_sum the pass
+// also writes that running sum to a second target: the previous sum plus this stage's share
+// (the first pass starts it from its own input, stage 0).
 precision highp float;
 
 const int kMaxTaps = 33;
@@ -25,7 +30,14 @@ uniform vec2 u_radius_mm_texel_size;    // u_radius_mm * u_texel_size: one unifo
 uniform bool u_dilate;
 uniform int u_dilate_texels;
 
-out vec4 o_light;
+uniform bool u_write_sum;
+uniform bool u_first_stage;          // no previous sum: start it from the input (stage 0)
+uniform highp sampler2D u_sum_source;  // the sum of stages before this pass
+uniform vec3 u_source_weight;        // weight of stage 0 (first pass only)
+uniform vec3 u_stage_weight;         // weight of this pass's result
+
+layout(location = 0) out vec4 o_light;
+layout(location = 1) out vec4 o_sum;
 
 // Some drivers (llvmpipe among them) truncate when storing to a half-float target, so a value
 // a rounding error below an fp16 number loses a whole fp16 step per pass and a constant light
@@ -57,19 +69,18 @@ vec4 dilated(ivec2 texel) {
   return vec4(0.0);
 }
 
-void main() {
-  ivec2 texel = ivec2(gl_FragCoord.xy);
-  vec4 centre = texelFetch(u_source, texel, 0);
-  if (centre.a < 0.5) {
-    o_light = u_dilate ? storable(dilated(texel)) : centre;
-    return;
-  }
+// The texel's stage value with coverage divided out (the irradiance pass premultiplies).
+vec3 unpremultiplied(vec4 v) {
+  return v.a > 0.0 ? v.rgb / v.a : vec3(0.0);
+}
+
+vec4 blurred(ivec2 texel, vec4 centre) {
+  if (centre.a < 0.5) return u_dilate ? dilated(texel) : centre;
   vec4 stretch = texelFetch(u_stretch, texel, 0);
   if (stretch.a < 0.5) {
     // A texel dilated by an earlier pass: outside every chart, it has no skin scale. It only
     // serves bilinear lookups at seams, so it keeps its value.
-    o_light = centre;
-    return;
+    return centre;
   }
   vec2 uv = gl_FragCoord.xy * u_texel_size;
   float multiplier = u_use_kernel_map ? texture(u_kernel_size, uv).r * (255.0 / 128.0)
@@ -85,5 +96,26 @@ void main() {
     sum += u_tap_weights[i] * s.rgb;
     weight += u_tap_weights[i] * s.a;
   }
-  o_light = storable(vec4(sum / max(weight, vec3(1e-6)), 1.0));
+  return vec4(sum / max(weight, vec3(1e-6)), 1.0);
+}
+
+void main() {
+  ivec2 texel = ivec2(gl_FragCoord.xy);
+  vec4 centre = texelFetch(u_source, texel, 0);
+  vec4 stage = blurred(texel, centre);
+  o_light = storable(stage);
+  if (!u_write_sum) {
+    o_sum = vec4(0.0);
+    return;
+  }
+  // Texels the blur leaves alone (gutters, dilated texels) have the same value in every
+  // stage, and the weights sum to 1: their sum is that value, exactly.
+  bool blurred_here = centre.a >= 0.5 && texelFetch(u_stretch, texel, 0).a >= 0.5;
+  if (!blurred_here) {
+    o_sum = u_first_stage ? o_light : texelFetch(u_sum_source, texel, 0);
+    return;
+  }
+  vec3 before = u_first_stage ? u_source_weight * unpremultiplied(centre)
+                              : texelFetch(u_sum_source, texel, 0).rgb;
+  o_sum = storable(vec4(before + u_stage_weight * stage.rgb, 1.0));
 }

@@ -1,6 +1,7 @@
 // The numbers behind the Poisson-disc blur: profile, taps, and the fit of passes to profile.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 
 #include "passes/blur_kernel.hpp"
@@ -50,35 +51,83 @@ TEST(PoissonDisc, DeterministicAndWellSpread) {
   EXPECT_GT(nearest, 0.25f);
 }
 
-TEST(BlurFit, PassVariancesAddUpToTheProfilesVariance) {
-  for (int passes : {1, 2, 4, 8}) {
+TEST(BlurFit, StageWeightsConserveEnergyAndMatchTheProfilesVariance) {
+  const glm::dvec3 profile = skinProfileVariance();
+  for (int passes : {1, 2, 3, 4, 5, 8, 64}) {
     const auto kernels = fitBlurKernels(passes, 12);
     ASSERT_EQ(kernels.size(), static_cast<std::size_t>(passes));
-    glm::dvec3 total(0.0);
-    for (const auto& k : kernels) total += k.variance_mm2;
-    const glm::dvec3 profile = skinProfileVariance();
-    for (int c = 0; c < 3; ++c) EXPECT_NEAR(total[c], profile[c], 1e-3 * profile[c]) << passes;
+    // Stage 0 (the unblurred input) plus every pass's stage: each channel's weights sum to 1.
+    glm::dvec3 total(kernels.front().source_weight);
+    glm::dvec3 cumulative(0.0), mean_variance(0.0);
+    for (const auto& k : kernels) {
+      for (int c = 0; c < 3; ++c) EXPECT_GE(k.stage_weight[c], 0.0f) << passes;
+      total += glm::dvec3(k.stage_weight);
+      cumulative += k.variance_mm2;
+      mean_variance += glm::dvec3(k.stage_weight) * cumulative;
+    }
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_NEAR(total[c], 1.0, 1e-6) << passes;
+      // The light travels as far on average as in skin: within 1% from two passes on (one
+      // pass has one free variance for three channels).
+      EXPECT_NEAR(mean_variance[c], profile[c], (passes == 1 ? 0.06 : 0.01) * profile[c])
+          << passes << " passes, channel " << c;
+    }
   }
 }
 
-TEST(BlurFit, MorePassesMeanSmallerRadii) {
+TEST(BlurFit, EveryPassIsGreyOnADiscOfTwoAndAHalfSigma) {
+  // The colour of the scattering lives in the stage weights; each pass's filter is the same
+  // for all channels, with exactly the variance the fit asks of it.
+  for (int passes : {1, 3, 8}) {
+    for (const auto& k : fitBlurKernels(passes, 12)) {
+      EXPECT_DOUBLE_EQ(k.variance_mm2.r, k.variance_mm2.g);
+      EXPECT_DOUBLE_EQ(k.variance_mm2.r, k.variance_mm2.b);
+      EXPECT_NEAR(k.radius_mm, 2.5 * std::sqrt(k.variance_mm2.r), 1e-3 * k.radius_mm);
+    }
+  }
+  // Stages grow: one pass must reach the whole profile alone, four share it.
   EXPECT_GT(fitBlurKernels(1, 12)[0].radius_mm, fitBlurKernels(4, 12)[0].radius_mm);
-  // Radius covers 2.5 sigma of red: sqrt(1.38286 / 4) * 2.5 = 1.4699 mm.
-  EXPECT_NEAR(fitBlurKernels(4, 12)[0].radius_mm, 1.4699f, 1e-3f);
+  // --blur-scale scales every distance: variance by its square.
+  const auto base = fitBlurKernels(3, 12);
+  const auto doubled = fitBlurKernels(3, 12, 2.0f);
+  for (std::size_t i = 0; i < base.size(); ++i) {
+    EXPECT_NEAR(doubled[i].variance_mm2.r, 4.0 * base[i].variance_mm2.r,
+                1e-3 * doubled[i].variance_mm2.r);
+    EXPECT_EQ(doubled[i].stage_weight, base[i].stage_weight);
+  }
 }
 
-TEST(BlurFit, ResidualAgainstTheProfileIsReportedAndBounded) {
-  // Variance matching gives the same residual for any pass count (the sum is one Gaussian);
-  // it is well below the "no blur at all" case, whose residual is 1 by definition.
-  const glm::dvec3 one = profileFitResidual(fitBlurKernels(1, 12));
-  const glm::dvec3 four = profileFitResidual(fitBlurKernels(4, 12));
-  std::printf("[fit] residual r %.3f g %.3f b %.3f\n", one.r, one.g, one.b);
-  for (int c = 0; c < 3; ++c) {
-    EXPECT_GT(one[c], 0.0);
-    EXPECT_LT(one[c], 1.0);
-    EXPECT_NEAR(one[c], four[c], 0.02);
+TEST(BlurFit, ResidualFallsWithPassesAndIsExactAtFive) {
+  // With no blur the fit is a delta: it misplaces all the light the profile scatters beyond
+  // its own delta (the 0.0064 mm^2 Gaussian): 1 - (0.233, 0.455, 0.649).
+  const glm::dvec3 none = profileFitResidual({});
+  EXPECT_NEAR(none.r, 1.0 - 0.233, 1e-6);
+  EXPECT_NEAR(none.g, 1.0 - 0.455, 1e-6);
+  EXPECT_NEAR(none.b, 1.0 - 0.649, 1e-6);
+  glm::dvec3 previous = none;
+  for (int passes : {1, 2, 3, 4, 5}) {
+    const glm::dvec3 r = profileFitResidual(fitBlurKernels(passes, 12));
+    std::printf("[fit] %d passes: max encircled-energy error r %.4f g %.4f b %.4f\n", passes, r.r,
+                r.g, r.b);
+    for (int c = 0; c < 3; ++c) EXPECT_LT(r[c], previous[c]) << passes << " passes";
+    previous = r;
   }
-  EXPECT_EQ(profileFitResidual({}), glm::dvec3(1.0));
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_LT(profileFitResidual(fitBlurKernels(2, 12))[c], 0.06);
+    EXPECT_LT(profileFitResidual(fitBlurKernels(4, 12))[c], 0.005);
+    EXPECT_LT(profileFitResidual(fitBlurKernels(5, 12))[c], 0.001);
+    EXPECT_LT(profileFitResidual(fitBlurKernels(8, 12))[c], 0.005);
+    EXPECT_LT(profileFitResidual(fitBlurKernels(64, 12))[c], 0.005);
+  }
+}
+
+TEST(BlurFit, ResidualSeesAWrongWeight) {
+  // The residual is not a constant of the fit: moving a tenth of red's light from its heaviest
+  // stage (the fourth, 0.36) to stage 0 shows up as about a tenth.
+  auto kernels = fitBlurKernels(5, 12);
+  kernels.front().source_weight.r += 0.1f;
+  kernels[3].stage_weight.r -= 0.1f;
+  EXPECT_GT(profileFitResidual(kernels).r, 0.08);
 }
 
 TEST(BlurFit, ZeroPassesIsNoKernel) {

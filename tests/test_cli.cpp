@@ -157,7 +157,7 @@ TEST(Cli, DumpDirHoldsEveryStage) {
                           " --dump-dir " + dir);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   for (const char* name : {"shadow_map.png", "lightmap_0_irradiance.png", "lightmap_1_blur.png",
-                           "lightmap_2_blur.png", "final.png"}) {
+                           "lightmap_2_blur.png", "lightmap_combined.png", "final.png"}) {
     EXPECT_TRUE(std::filesystem::exists(dir + "/" + name)) << name;
   }
   std::filesystem::remove_all(dir);

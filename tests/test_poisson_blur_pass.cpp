@@ -67,6 +67,27 @@ class PoissonBlurTest : public test::GlTest {
     }
     return targets_[current].readRgbaFloat();
   }
+  // The renderer's path: every pass also writes the running weighted sum of stages.
+  std::vector<float> blurSummed(const std::vector<float>& source,
+                                const std::vector<BlurPassKernel>& kernels) {
+    RenderTarget sums[2] = {
+        RenderTarget(kSize, kSize, formats::kRgba16f, DepthAttachment::kNone, "test sum 0"),
+        RenderTarget(kSize, kSize, formats::kRgba16f, DepthAttachment::kNone, "test sum 1")};
+    const MrtFramebuffer outputs[2] = {
+        MrtFramebuffer(targets_[0].texture(), sums[0].texture(), 0, "test output 0"),
+        MrtFramebuffer(targets_[1].texture(), sums[1].texture(), 0, "test output 1")};
+    targets_[0].uploadRgbaFloat(source);
+    BlurInputs inputs;
+    inputs.stretch_map = &stretch_;
+    inputs.kernel_size_map = kernel_map_ ? &kernel_map_ : nullptr;
+    int current = 0;
+    for (std::size_t i = 0; i < kernels.size(); ++i) {
+      pass_->runSummed(targets_[current], i == 0 ? nullptr : &sums[current].texture(),
+                       outputs[1 - current], kernels[i], inputs, 0);
+      current = 1 - current;
+    }
+    return sums[current].readRgbaFloat();
+  }
   static std::vector<float> constant(glm::vec3 c, const std::function<bool(int, int)>& covered) {
     std::vector<float> v(kSize * kSize * 4, 0.0f);
     for (int y = 0; y < kSize; ++y) {
@@ -190,11 +211,66 @@ TEST_F(PoissonBlurTest, GuttersNeverPullBlackIntoAChart) {
   }
 }
 
+// The fitted passes at a scale where the widest spans `widest_texels` of this light map.
+std::vector<BlurPassKernel> fittedAtScale(int passes, float widest_texels) {
+  const auto unit = fitBlurKernels(passes, 12);
+  float widest = 0.0f;
+  for (const auto& k : unit) widest = std::max(widest, k.radius_mm);
+  const float mm_per_texel = decodeMmPerTexel(kStretchByte / 255.0f);
+  return fitBlurKernels(passes, 12, widest_texels * mm_per_texel / widest);
+}
+
+TEST_F(PoissonBlurTest, SummedStagesEqualTheWeightedSumOfEachStage) {
+  // The MRT path against the same stages read back one by one and summed on the CPU.
+  const auto kernels = fittedAtScale(3, 8.0f);
+  auto source = impulse(32, 32);
+  for (int y = 20; y < 44; ++y) {
+    for (int x = 36; x < 40; ++x) {  // and a bar, so stages differ over a larger area
+      float* t = &source[(y * kSize + x) * 4];
+      t[0] = 0.9f, t[1] = 0.6f, t[2] = 0.3f;
+    }
+  }
+  std::vector<float> expected(source.size(), 0.0f);
+  std::vector<float> stage = source;
+  auto accumulate = [&](const std::vector<float>& s, const glm::vec3& w) {
+    for (std::size_t i = 0; i < s.size(); i += 4) {
+      for (int c = 0; c < 3; ++c) expected[i + c] += w[c] * s[i + c];
+    }
+  };
+  accumulate(stage, kernels[0].source_weight);
+  for (std::size_t i = 0; i < kernels.size(); ++i) {
+    stage = blur(stage, {kernels[i]}, 0);
+    accumulate(stage, kernels[i].stage_weight);
+  }
+  const auto summed = blurSummed(source, kernels);
+  float worst = 0.0f;
+  for (std::size_t i = 0; i < summed.size(); ++i) {
+    if (i % 4 == 3) continue;
+    worst = std::max(worst, std::abs(summed[i] - expected[i]));
+  }
+  EXPECT_LT(worst, 2e-3f);
+}
+
+TEST_F(PoissonBlurTest, SummedStagesKeepAConstantConstant) {
+  // The stage weights sum to 1 per channel: a constant light map stays that constant.
+  const glm::vec3 c(0.8f, 0.5f, 0.3f);
+  const auto out = blurSummed(constant(c, [](int, int) { return true; }), fittedAtScale(4, 6.0f));
+  for (int y = 0; y < kSize; ++y) {
+    for (int x = 0; x < kSize; ++x) {
+      for (int ch = 0; ch < 3; ++ch) ASSERT_NEAR(test::texel(out, kSize, x, y)[ch], c[ch], 1e-3f);
+    }
+  }
+}
+
 TEST_F(PoissonBlurTest, RedSpreadsFartherThanBlue) {
-  // The fitted per-channel weights follow the skin profile: red scatters widest.
-  const auto out = blur(impulse(32, 32), {kernelWithRadius(8.0f)}, 0);
+  // The stage weights follow the skin profile: red scatters widest, blue stays sharpest.
+  const auto out = blurSummed(impulse(32, 32), fittedAtScale(3, 8.0f));
   const float* centre = test::texel(out, kSize, 32, 32);
-  EXPECT_LT(centre[0], centre[2]);  // red keeps less energy at the centre than blue
+  EXPECT_LT(centre[0], centre[1]);
+  EXPECT_LT(centre[1], centre[2]);
+  // Four texels out, red carries more than blue.
+  const float* ring = test::texel(out, kSize, 36, 32);
+  EXPECT_GT(ring[0], ring[2]);
 }
 
 }  // namespace

@@ -73,6 +73,30 @@ void RenderTarget::uploadRgba8(const std::vector<std::uint8_t>& rgba) const {
   checkGl("glTexSubImage2D(" + label_ + ")");
 }
 
+MrtFramebuffer::MrtFramebuffer(const Texture2D& first, const Texture2D& second, GLuint shared_depth,
+                               const std::string& label)
+    : framebuffer_(genFramebuffer()), width_(first.width()), height_(first.height()) {
+  if (second.width() != width_ || second.height() != height_) {
+    throw GlError(label + ": the two colour attachments differ in size");
+  }
+  glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_.get());
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, first.name(), 0);
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT1, GL_TEXTURE_2D, second.name(), 0);
+  if (shared_depth != 0) {
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, shared_depth);
+  }
+  // Draw-buffer state belongs to the framebuffer: set once here.
+  const GLenum buffers[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
+  glDrawBuffers(2, buffers);
+  checkGl("glDrawBuffers(" + label + ")");
+  requireComplete(label + ", " + first.format().name + " + " + second.format().name);
+}
+
+void MrtFramebuffer::bindForDrawing() const {
+  glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_.get());
+  glViewport(0, 0, width_, height_);
+}
+
 DepthBuffer::DepthBuffer(int width, int height, const std::string& label)
     : renderbuffer_(genRenderbuffer()), width_(width), height_(height) {
   glBindRenderbuffer(GL_RENDERBUFFER, renderbuffer_.get());

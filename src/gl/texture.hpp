@@ -92,6 +92,25 @@ class RenderTarget {
   std::string label_;
 };
 
+// A framebuffer that renders into two existing textures of one size at once (draw buffers 0
+// and 1), optionally with a shared depth buffer: a blur pass writes its stage and the running
+// sum of stages in one draw. The textures are owned elsewhere and must outlive it.
+class MrtFramebuffer {
+ public:
+  MrtFramebuffer() = default;
+  MrtFramebuffer(const Texture2D& first, const Texture2D& second, GLuint shared_depth,
+                 const std::string& label);
+  void bindForDrawing() const;  // framebuffer + viewport
+  int width() const { return width_; }
+  int height() const { return height_; }
+  explicit operator bool() const { return static_cast<bool>(framebuffer_); }
+
+ private:
+  FramebufferName framebuffer_;
+  int width_ = 0;
+  int height_ = 0;
+};
+
 // A 24-bit depth renderbuffer owned on its own, for attachment to several targets.
 class DepthBuffer {
  public:

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <mutex>
 #include <random>
 
 namespace skin {
@@ -22,31 +24,6 @@ glm::dvec3 skinProfileVariance() {
   glm::dvec3 variance(0.0);
   for (const auto& g : skinProfile()) variance += g.weight * g.variance_mm2;
   return variance;
-}
-
-glm::dvec3 profileFitResidual(const std::vector<BlurPassKernel>& kernels) {
-  constexpr double kPi = 3.14159265358979323846;
-  glm::dvec3 variance(0.0);
-  for (const auto& k : kernels) variance += k.variance_mm2;
-  auto gaussian = [&](double v, double r) {
-    return std::exp(-r * r / (2.0 * v)) / (2.0 * kPi * v);
-  };
-  glm::dvec3 error(0.0), norm(0.0);
-  const int steps = 20000;
-  const double dr = 20.0 / steps;
-  for (int i = 0; i < steps; ++i) {
-    const double r = (i + 0.5) * dr;
-    const double area = 2.0 * kPi * r * dr;
-    for (int c = 0; c < 3; ++c) {
-      double profile = 0.0;
-      for (const auto& g : skinProfile()) profile += g.weight[c] * gaussian(g.variance_mm2, r);
-      // No passes: the light map is used as is, a delta; its L2 distance is the profile's norm.
-      const double fit = variance[c] > 0.0 ? gaussian(variance[c], r) : 0.0;
-      error[c] += (fit - profile) * (fit - profile) * area;
-      norm[c] += profile * profile * area;
-    }
-  }
-  return glm::sqrt(error / norm);
 }
 
 std::vector<glm::vec2> poissonDiscTaps(int count, std::uint32_t seed) {
@@ -124,31 +101,286 @@ double solveSigma(const std::vector<glm::vec2>& taps, double radius_mm, double t
 
 }  // namespace
 
+// --- The stage fit --------------------------------------------------------------------------
+
+namespace {
+
+// Share of a normalised 2-D Gaussian's energy within radius r (per-axis variance v); a delta
+// (v = 0) holds all of it from r = 0 on.
+double encircledEnergy(double variance_mm2, double r_mm) {
+  if (variance_mm2 <= 0.0) return 1.0;
+  return 1.0 - std::exp(-r_mm * r_mm / (2.0 * variance_mm2));
+}
+
+// The profile's Gaussians this narrow (sigma 0.1 mm) are a delta: far below a light-map texel
+// of any head the renderer draws, so no pass should be spent on them. The CPU reference makes
+// the same call (ReferenceOptions::delta_variance_mm2), so fit and truth agree on what is sharp.
+constexpr double kDeltaVarianceMm2 = 0.01;
+
+double profileEncircledEnergy(int channel, double r_mm) {
+  double e = 0.0;
+  for (const auto& g : skinProfile()) {
+    const double v = g.variance_mm2 <= kDeltaVarianceMm2 ? 0.0 : g.variance_mm2;
+    e += g.weight[channel] * (r_mm == 0.0 && v > 0.0 ? 0.0 : encircledEnergy(v, r_mm));
+  }
+  return e;
+}
+
+// Radii the fit samples E(r) at: log-spaced, so every scale of the profile (sigma 0.08 mm to
+// 2.7 mm) counts alike.
+const std::vector<double>& fitRadii() {
+  static const std::vector<double> radii = [] {
+    std::vector<double> r;
+    const int n = 240;
+    for (int i = 0; i < n; ++i) r.push_back(0.01 * std::pow(4000.0, i / (n - 1.0)));
+    return r;
+  }();
+  return radii;
+}
+
+constexpr double kConstraintWeight = 30.0;
+
+// Non-negative least squares (Lawson & Hanson) on the normal equations: min |Ax - b|, x >= 0,
+// with AtA (n x n, row-major) and Atb given. n is at most a few dozen.
+std::vector<double> solveNnls(const std::vector<double>& ata, const std::vector<double>& atb,
+                              int n) {
+  std::vector<double> x(n, 0.0);
+  std::vector<bool> passive(n, false);
+  // Solves the unconstrained problem on the passive set (Gauss with partial pivoting; a tiny
+  // ridge keeps equal stages from making it singular).
+  auto solvePassive = [&](std::vector<double>& z) {
+    std::vector<int> idx;
+    for (int i = 0; i < n; ++i)
+      if (passive[i]) idx.push_back(i);
+    const int m = static_cast<int>(idx.size());
+    std::vector<double> a(static_cast<std::size_t>(m) * (m + 1));
+    double trace = 0.0;
+    for (int i = 0; i < m; ++i) trace += ata[idx[i] * n + idx[i]];
+    for (int i = 0; i < m; ++i) {
+      for (int j = 0; j < m; ++j) a[i * (m + 1) + j] = ata[idx[i] * n + idx[j]];
+      a[i * (m + 1) + i] += 1e-13 * trace;
+      a[i * (m + 1) + m] = atb[idx[i]];
+    }
+    for (int c = 0; c < m; ++c) {
+      int pivot = c;
+      for (int r = c + 1; r < m; ++r)
+        if (std::abs(a[r * (m + 1) + c]) > std::abs(a[pivot * (m + 1) + c])) pivot = r;
+      for (int k = 0; k <= m; ++k) std::swap(a[c * (m + 1) + k], a[pivot * (m + 1) + k]);
+      const double d = a[c * (m + 1) + c];
+      if (d == 0.0) continue;
+      for (int r = 0; r < m; ++r) {
+        if (r == c) continue;
+        const double f = a[r * (m + 1) + c] / d;
+        for (int k = c; k <= m; ++k) a[r * (m + 1) + k] -= f * a[c * (m + 1) + k];
+      }
+    }
+    z.assign(n, 0.0);
+    for (int i = 0; i < m; ++i) {
+      const double d = a[i * (m + 1) + i];
+      z[idx[i]] = d != 0.0 ? a[i * (m + 1) + m] / d : 0.0;
+    }
+  };
+  for (int outer = 0; outer < 3 * n + 10; ++outer) {
+    // Gradient of -|Ax - b|^2 / 2: Atb - AtA x.
+    int best = -1;
+    double best_gradient = 1e-12;
+    for (int i = 0; i < n; ++i) {
+      if (passive[i]) continue;
+      double g = atb[i];
+      for (int j = 0; j < n; ++j) g -= ata[i * n + j] * x[j];
+      if (g > best_gradient) {
+        best_gradient = g;
+        best = i;
+      }
+    }
+    if (best < 0) break;
+    passive[best] = true;
+    for (int inner = 0; inner < 3 * n + 10; ++inner) {
+      std::vector<double> z;
+      solvePassive(z);
+      bool feasible = true;
+      for (int i = 0; i < n; ++i) feasible &= !passive[i] || z[i] > 0.0;
+      if (feasible) {
+        x = z;
+        break;
+      }
+      // Step from x towards z until the first passive variable reaches zero; drop it.
+      double alpha = 1.0;
+      for (int i = 0; i < n; ++i) {
+        if (passive[i] && z[i] <= 0.0) alpha = std::min(alpha, x[i] / (x[i] - z[i]));
+      }
+      for (int i = 0; i < n; ++i) {
+        x[i] += alpha * (z[i] - x[i]);
+        if (passive[i] && x[i] <= 1e-15) {
+          passive[i] = false;
+          x[i] = 0.0;
+        }
+      }
+    }
+  }
+  return x;
+}
+
+struct StageFit {
+  std::vector<double> variances;    // cumulative, per stage; stage 0 = 0 (the delta)
+  std::vector<glm::dvec3> weights;  // per stage, per channel
+  double cost = 0.0;                // summed squared residual of all channels
+};
+
+// The stage weights for fixed cumulative variances, per channel.
+StageFit fitWeights(const std::vector<double>& variances) {
+  StageFit fit;
+  fit.variances = variances;
+  const int n = static_cast<int>(variances.size());
+  fit.weights.assign(n, glm::dvec3(0.0));
+  const glm::dvec3 profile_variance = skinProfileVariance();
+  for (int c = 0; c < 3; ++c) {
+    std::vector<double> ata(static_cast<std::size_t>(n) * n, 0.0), atb(n, 0.0);
+    double btb = 0.0;
+    auto addRow = [&](const std::vector<double>& row, double b) {
+      for (int i = 0; i < n; ++i) {
+        for (int j = 0; j < n; ++j) ata[i * n + j] += row[i] * row[j];
+        atb[i] += row[i] * b;
+      }
+      btb += b * b;
+    };
+    std::vector<double> row(n);
+    for (double r : fitRadii()) {
+      for (int k = 0; k < n; ++k) row[k] = encircledEnergy(variances[k], r);
+      addRow(row, profileEncircledEnergy(c, r));
+    }
+    for (int k = 0; k < n; ++k) row[k] = kConstraintWeight;
+    addRow(row, kConstraintWeight);
+    for (int k = 0; k < n; ++k) row[k] = kConstraintWeight * variances[k] / profile_variance[c];
+    addRow(row, kConstraintWeight);
+    std::vector<double> w = solveNnls(ata, atb, n);
+    // The energy row holds the sum near 1; make it exact, so no pass count brightens or dims.
+    double total = 0.0;
+    for (double x : w) total += x;
+    if (total > 0.0) {
+      for (double& x : w) x /= total;
+    } else {
+      w.assign(n, 0.0);
+      w[0] = 1.0;
+    }
+    // |Aw - b|^2 = w'AtAw - 2 w'Atb + b'b.
+    double cost = btb;
+    for (int i = 0; i < n; ++i) {
+      cost -= 2.0 * w[i] * atb[i];
+      for (int j = 0; j < n; ++j) cost += w[i] * ata[i * n + j] * w[j];
+    }
+    fit.cost += std::max(cost, 0.0);
+    for (int k = 0; k < n; ++k) fit.weights[k][c] = w[k];
+  }
+  return fit;
+}
+
+// Cumulative variances from log increments (increments keep the stages ordered).
+std::vector<double> fromIncrements(const std::vector<double>& log_increments) {
+  std::vector<double> v{0.0};
+  for (double u : log_increments) v.push_back(v.back() + std::exp(u));
+  return v;
+}
+
+StageFit fitStages(int passes) {
+  // Start: a geometric ladder over the profile's own range of variances.
+  std::vector<double> ladder;
+  const double lo = 0.0484, hi = 7.41;
+  for (int k = 0; k < passes; ++k) {
+    ladder.push_back(passes == 1 ? std::sqrt(lo * hi) : lo * std::pow(hi / lo, k / (passes - 1.0)));
+  }
+  std::vector<double> u;
+  double previous = 0.0;
+  for (double v : ladder) {
+    u.push_back(std::log(v - previous));
+    previous = v;
+  }
+  StageFit best = fitWeights(fromIncrements(u));
+  if (passes > 5) return best;
+  for (double step : {1.0, 0.5, 0.25, 0.12, 0.06, 0.03, 0.015}) {
+    for (int sweep = 0; sweep < 12; ++sweep) {
+      bool improved = false;
+      for (int k = 0; k < passes; ++k) {
+        for (double sign : {-1.0, 1.0}) {
+          std::vector<double> trial = u;
+          trial[k] += sign * step;
+          const StageFit fit = fitWeights(fromIncrements(trial));
+          if (fit.cost < best.cost * (1.0 - 1e-9)) {
+            best = fit;
+            u = trial;
+            improved = true;
+          }
+        }
+      }
+      if (!improved) break;
+    }
+  }
+  return best;
+}
+
+// The fit depends only on the pass count; renderers, LOD levels and tests ask for the same
+// counts over and over.
+StageFit cachedStageFit(int passes) {
+  static std::mutex mutex;
+  static std::map<int, StageFit> cache;
+  const std::lock_guard<std::mutex> lock(mutex);
+  auto it = cache.find(passes);
+  if (it == cache.end()) it = cache.emplace(passes, fitStages(passes)).first;
+  return it->second;
+}
+
+}  // namespace
+
+glm::dvec3 profileFitResidual(const std::vector<BlurPassKernel>& kernels) {
+  // Stage 0 (the input, a delta) and the cumulative variance of each stage, per channel.
+  std::vector<glm::dvec3> variances{glm::dvec3(0.0)};
+  std::vector<glm::dvec3> weights{
+      glm::dvec3(kernels.empty() ? glm::vec3(1.0f) : kernels.front().source_weight)};
+  for (const auto& k : kernels) {
+    variances.push_back(variances.back() + k.variance_mm2);
+    weights.push_back(glm::dvec3(k.stage_weight));
+  }
+  glm::dvec3 worst(0.0);
+  const int steps = 4000;
+  for (int i = 0; i <= steps; ++i) {
+    // r = 0 first (a delta holds its light there, the profile none), then log-spaced to 50 mm.
+    const double r = i == 0 ? 0.0 : 1e-3 * std::pow(5e4, (i - 1.0) / (steps - 1.0));
+    for (int c = 0; c < 3; ++c) {
+      double fit = 0.0;
+      for (std::size_t s = 0; s < variances.size(); ++s) {
+        const double e = variances[s][c] <= 0.0 ? 1.0
+                         : r == 0.0             ? 0.0
+                                                : encircledEnergy(variances[s][c], r);
+        fit += weights[s][c] * e;
+      }
+      const double profile = profileEncircledEnergy(c, r);
+      worst[c] = std::max(worst[c], std::abs(fit - profile));
+    }
+  }
+  return worst;
+}
+
 std::vector<BlurPassKernel> fitBlurKernels(int passes, int disc_taps, float radius_scale) {
   std::vector<BlurPassKernel> kernels;
   if (passes <= 0) return kernels;
   const std::vector<glm::vec2> base = poissonDiscTaps(std::max(disc_taps, 1), 0x5eed5u);
-  const glm::dvec3 target = skinProfileVariance() / static_cast<double>(passes) *
-                            (static_cast<double>(radius_scale) * radius_scale);
-  const double widest = std::max({target.r, target.g, target.b});
-  const double radius_mm = 2.5 * std::sqrt(widest);
+  const StageFit fit = cachedStageFit(passes);
+  const double scale2 = static_cast<double>(radius_scale) * radius_scale;
   for (int p = 0; p < passes; ++p) {
     BlurPassKernel kernel;
+    const double target = (fit.variances[p + 1] - fit.variances[p]) * scale2;
+    const double radius_mm = 2.5 * std::sqrt(target);
     kernel.radius_mm = static_cast<float>(radius_mm);
     // Rotate each pass's pattern by the golden angle so repeated passes do not reinforce the
     // same tap directions (the sum of passes approaches an isotropic Gaussian).
     const float angle = 2.39996323f * static_cast<float>(p);
     const float c = std::cos(angle), s = std::sin(angle);
     for (const auto& t : base) kernel.taps.push_back({c * t.x - s * t.y, s * t.x + c * t.y});
-    glm::dvec3 sigma;
-    for (int ch = 0; ch < 3; ++ch) sigma[ch] = solveSigma(kernel.taps, radius_mm, target[ch]);
+    const double sigma = solveSigma(kernel.taps, radius_mm, target);
     for (const auto& t : kernel.taps) {
       const double r2 = static_cast<double>(glm::dot(t, t)) * radius_mm * radius_mm;
-      glm::vec3 w;
-      for (int ch = 0; ch < 3; ++ch) {
-        w[ch] = static_cast<float>(std::exp(-r2 / (2.0 * sigma[ch] * sigma[ch])));
-      }
-      kernel.weights.push_back(w);
+      kernel.weights.push_back(
+          glm::vec3(static_cast<float>(std::exp(-r2 / (2.0 * sigma * sigma)))));
     }
     // Normalised per channel: the shader divides by the weight it finds anyway, but weights
     // that sum to 1 keep its accumulator within fp16 range on mediump-only GPUs.
@@ -156,6 +388,8 @@ std::vector<BlurPassKernel> fitBlurKernels(int passes, int disc_taps, float radi
     for (const auto& w : kernel.weights) sum += w;
     for (auto& w : kernel.weights) w /= sum;
     kernel.variance_mm2 = discreteVariance(kernel.taps, kernel.weights, kernel.radius_mm);
+    kernel.stage_weight = glm::vec3(fit.weights[p + 1]);
+    if (p == 0) kernel.source_weight = glm::vec3(fit.weights[0]);
     kernels.push_back(std::move(kernel));
   }
   return kernels;

@@ -28,21 +28,36 @@ struct BlurPassKernel {
   float radius_mm = 0.0f;          // disc radius at kernel multiplier 1
   std::vector<glm::vec2> taps;     // unit disc, rotated per pass to break up structure
   std::vector<glm::vec3> weights;  // per tap, per channel; each channel sums to 1
-  glm::dvec3 variance_mm2{0.0};    // per-axis variance of this pass's discrete filter
+  glm::dvec3 variance_mm2{0.0};    // per-axis variance this pass adds (its discrete filter)
+  // d'Eon's combination: the diffuse light is a weighted sum of the blur stages, stage 0 being
+  // the unblurred irradiance and stage k the result of pass k. `stage_weight` weighs this
+  // pass's result; `source_weight` weighs the pass's input and is non-zero on the first pass
+  // only (stage 0). Per channel, all stage weights together sum to 1: energy is conserved.
+  glm::vec3 stage_weight{1.0f};
+  glm::vec3 source_weight{0.0f};
 };
 
 // Per-pass kernels for `passes` passes with `disc_taps` taps on the disc (plus the centre).
-// Fit: each pass gets 1/passes of the profile's per-channel variance, so the passes convolve
-// to the profile's variance in every channel (variances add under convolution); the disc
-// radius covers 2.5 sigma of the widest (red) channel and each channel's Gaussian tap weights
-// are solved so the discrete filter has exactly its target variance.
+// The fit (d'Eon & Luebke's sum of Gaussians, built from repeated passes): the stages have
+// cumulative variances V_1 < ... < V_K (stage 0 is a delta); with the variances fixed, the
+// per-channel stage weights are the non-negative least-squares fit of the profile's encircled
+// energy E(r) = share of the scattered light within r of the entry point, sampled on a log
+// scale from 0.01 to 40 mm, with two constraint rows: the weights sum to 1 (energy) and the
+// weighted variances equal the profile's (mean squared distance light travels). The profile's
+// Gaussians of variance <= 0.01 mm^2 count as a delta, as in the CPU reference. For K <= 5 the
+// variances are optimised by coordinate descent in log space on the same cost; more passes use
+// a geometric ladder from 0.0484 to 7.41 mm^2, the profile's own range (at five passes the
+// optimum is already exact to 0.05%; extra passes would only drift). Each pass
+// adds V_k - V_(k-1) with Gaussian tap weights solved so the discrete filter has exactly that
+// variance, on a disc of 2.5 sigma. The same blur serves all channels; the colour of skin's
+// scattering lives in the weights. `radius_scale` scales every distance of the profile.
 std::vector<BlurPassKernel> fitBlurKernels(int passes, int disc_taps, float radius_scale = 1.0f);
 
-// How well K passes approximate the profile: the passes convolve to (nearly) a Gaussian of the
-// summed per-channel variance, compared with the six-Gaussian profile R as the relative L2
-// error over the plane, sqrt(∫(G - R)² dA / ∫R² dA), per channel. The radially symmetric
-// integrals are evaluated numerically on r in [0, 20] mm. A single Gaussian cannot follow both
-// the sharp core and the long red tail, so this is the price of the cheap filter.
+// How well K passes, combined with their stage weights, approximate the profile: the largest
+// error of the encircled energy, max over r of |E_fit(r) - E_profile(r)|, per channel, as a
+// share of all scattered light (0: exact). With no blur the fit is a delta and misplaces all
+// the light the profile scatters beyond its own delta: 0.767, 0.545, 0.351 for r, g, b. Uses
+// the kernels' discrete variances and weights, so a mis-set weight shows.
 glm::dvec3 profileFitResidual(const std::vector<BlurPassKernel>& kernels);
 
 // Per-axis variance (mm^2) of a discrete, normalised filter with these taps and weights.

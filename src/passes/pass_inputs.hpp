@@ -28,6 +28,7 @@ inline constexpr int kStretch = 6;
 inline constexpr int kSource = 7;
 inline constexpr int kHairOpacity = 8;
 inline constexpr int kPreintegratedLut = 9;
+inline constexpr int kStageSum = 10;
 }  // namespace unit
 
 struct MaterialTextures {

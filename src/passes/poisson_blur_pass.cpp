@@ -15,11 +15,24 @@ PoissonBlurPass::PoissonBlurPass(bool half_float_target)
 void PoissonBlurPass::run(const RenderTarget& source, const RenderTarget& target,
                           const BlurPassKernel& kernel, const BlurInputs& inputs, int dilate_texels,
                           bool cull_mask) const {
+  target.bindForDrawing();
+  draw(source, nullptr, false, kernel, inputs, dilate_texels, cull_mask);
+}
+
+void PoissonBlurPass::runSummed(const RenderTarget& source, const Texture2D* previous_sum,
+                                const MrtFramebuffer& target, const BlurPassKernel& kernel,
+                                const BlurInputs& inputs, int dilate_texels, bool cull_mask) const {
+  target.bindForDrawing();
+  draw(source, previous_sum, true, kernel, inputs, dilate_texels, cull_mask);
+}
+
+void PoissonBlurPass::draw(const RenderTarget& source, const Texture2D* previous_sum,
+                           bool write_sum, const BlurPassKernel& kernel, const BlurInputs& inputs,
+                           int dilate_texels, bool cull_mask) const {
   if (kernel.taps.size() > static_cast<std::size_t>(kMaxTaps)) {
     throw GlError("poisson blur: " + std::to_string(kernel.taps.size()) +
                   " taps exceed the shader's " + std::to_string(kMaxTaps));
   }
-  target.bindForDrawing();
   useCullMask(cull_mask);
   glDisable(GL_BLEND);
   glDisable(GL_CULL_FACE);
@@ -41,6 +54,12 @@ void PoissonBlurPass::run(const RenderTarget& source, const RenderTarget& target
   program_.set("u_radius_mm_texel_size", kernel.radius_mm * texel_size);
   program_.set("u_dilate", dilate_texels > 0 ? 1 : 0);
   program_.set("u_dilate_texels", std::min(dilate_texels, 16));
+  program_.set("u_write_sum", write_sum ? 1 : 0);
+  program_.set("u_first_stage", previous_sum ? 0 : 1);
+  program_.set("u_sum_source", unit::kStageSum);
+  if (previous_sum) previous_sum->bind(unit::kStageSum);
+  program_.set("u_source_weight", kernel.source_weight);
+  program_.set("u_stage_weight", kernel.stage_weight);
   glBindVertexArray(empty_vertex_array_.get());
   glDrawArrays(GL_TRIANGLES, 0, 3);
   glBindVertexArray(0);

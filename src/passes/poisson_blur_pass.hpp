@@ -24,8 +24,17 @@ class PoissonBlurPass {
   // many texels (the first pass). `cull_mask`: only texels the cull pass kept are written.
   void run(const RenderTarget& source, const RenderTarget& target, const BlurPassKernel& kernel,
            const BlurInputs& inputs, int dilate_texels, bool cull_mask = false) const;
+  // The same pass, also writing the running weighted sum of stages (d'Eon's combination) to
+  // draw buffer 1 of `target`: `previous_sum` plus kernel.stage_weight times this stage, or for
+  // the first pass (`previous_sum` null) kernel.source_weight times `source` plus that.
+  void runSummed(const RenderTarget& source, const Texture2D* previous_sum,
+                 const MrtFramebuffer& target, const BlurPassKernel& kernel,
+                 const BlurInputs& inputs, int dilate_texels, bool cull_mask = false) const;
 
  private:
+  void draw(const RenderTarget& source, const Texture2D* previous_sum, bool write_sum,
+            const BlurPassKernel& kernel, const BlurInputs& inputs, int dilate_texels,
+            bool cull_mask) const;
   Program program_;
   VertexArrayName empty_vertex_array_;  // core profiles refuse draws with no VAO bound
 };

@@ -177,6 +177,13 @@ Renderer::Renderer(const GlCapabilities& caps, const Scene& scene, const RenderS
       medium_kernels_ = fitBlurKernels(medium, settings.poisson_taps, settings.blur_radius_scale);
       stretch_map_ = RenderTarget(size, size, formats::kRgba8, DepthAttachment::kNone,
                                   "stretch map", {GL_NEAREST, GL_NEAREST, GL_CLAMP_TO_EDGE});
+      for (int i = 0; i < 2; ++i) {
+        stage_sum_[i] = RenderTarget(size, size, *light_map_format_, DepthAttachment::kNone,
+                                     "blur stage sum " + std::to_string(i));
+        blur_output_[i] =
+            MrtFramebuffer(light_map_[i].texture(), stage_sum_[i].texture(),
+                           cull_mask_ ? cull_mask_.name() : 0, "blur output " + std::to_string(i));
+      }
     }
   }
   prepareDraws();
@@ -363,6 +370,7 @@ FrameStats Renderer::renderFrame(const std::string& dump_dir) {
   }
 
   int current = final_light_map_;
+  bool current_is_sum = final_is_stage_sum_;
   for (const PlannedPass& pass : plan_.passes) {
     if (pass.kind == PassKind::kCull && !cull && !clear_mask_only) continue;
     timer_.begin(passName(pass.kind));
@@ -387,24 +395,36 @@ FrameStats Renderer::renderFrame(const std::string& dump_dir) {
         light_map_[1].bindForDrawing();
         glClearColor(0.0f, 0.0f, 0.0f, 0.0f);
         glClear(GL_COLOR_BUFFER_BIT);
+        if (const int blurs = plan_.count(PassKind::kBlur); blurs > 0) {
+          // The sum the final pass will read: its culled texels must hold no older frame
+          // either (bilinear lookups at the silhouette reach them). The other sum is only
+          // read where the pass before wrote it.
+          stage_sum_[blurs % 2].bindForDrawing();
+          glClear(GL_COLOR_BUFFER_BIT);
+        }
         irradiance_pass_->run(light_map_[0], skin_draws_, lighting_, encode_scale_, cull);
         current = 0;
+        current_is_sum = false;
         break;
       case PassKind::kBlur: {
         BlurInputs inputs;
         inputs.stretch_map = &stretch_map_.texture();
         inputs.kernel_size_map = kernel_size_map_;
         const auto& kernels = pass.blur_count == settings_.blur_passes ? kernels_ : medium_kernels_;
-        blur_pass_->run(light_map_[current], light_map_[1 - current],
-                        kernels[static_cast<std::size_t>(pass.blur_index)], inputs,
-                        pass.dilate_texels, cull);
+        const Texture2D* previous_sum =
+            pass.blur_index == 0 ? nullptr : &stage_sum_[current].texture();
+        blur_pass_->runSummed(light_map_[current], previous_sum, blur_output_[1 - current],
+                              kernels[static_cast<std::size_t>(pass.blur_index)], inputs,
+                              pass.dilate_texels, cull);
         current = 1 - current;
+        current_is_sum = true;
         break;
       }
       case PassKind::kFinal: {
         FinalInputs inputs;
         if (plan_.light_map_size > 0) {
-          inputs.light_map = &light_map_[current].texture();
+          inputs.light_map =
+              current_is_sum ? &stage_sum_[current].texture() : &light_map_[current].texture();
           inputs.light_map_decode = 1.0f / encode_scale_;
         }
         inputs.camera_position_head = camera_position_head_;
@@ -444,6 +464,9 @@ FrameStats Renderer::renderFrame(const std::string& dump_dir) {
         case PassKind::kBlur:
           dumpStage(dump_dir, "lightmap_" + std::to_string(pass.blur_index + 1) + "_blur.png",
                     light_map_[current], true);
+          if (pass.blur_index + 1 == pass.blur_count) {
+            dumpStage(dump_dir, "lightmap_combined.png", stage_sum_[current], true);
+          }
           break;
         case PassKind::kFinal:
           writePng(dump_dir + "/final.png", final_target_.width(), final_target_.height(), 4,
@@ -458,6 +481,7 @@ FrameStats Renderer::renderFrame(const std::string& dump_dir) {
     refresh_forced_ = false;
   }
   final_light_map_ = current;
+  final_is_stage_sum_ = current_is_sum;
   stats.passes = timer_.collect();
   for (const auto& p : stats.passes) stats.gpu_ms += p.ms;
   glFinish();
@@ -511,7 +535,7 @@ std::vector<std::uint8_t> Renderer::finalImageRgba8() const {
 
 std::vector<float> Renderer::lightMapLinear() const {
   if (plan_.light_map_size == 0) return {};
-  std::vector<float> values = light_map_[final_light_map_].readRgbaFloat();
+  std::vector<float> values = finalLightMap().readRgbaFloat();
   for (std::size_t i = 0; i < values.size(); ++i) {
     if (i % 4 != 3) values[i] /= encode_scale_;
   }
@@ -524,6 +548,9 @@ std::size_t Renderer::renderTargetBytes() const {
   if (cull_mask_) total += cull_mask_.bytes();
   for (const auto& lm : light_map_) {
     if (lm) total += lm.bytes();
+  }
+  for (const auto& sum : stage_sum_) {
+    if (sum) total += sum.bytes();
   }
   if (stretch_map_) total += stretch_map_.bytes();
   return total;

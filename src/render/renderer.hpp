@@ -122,6 +122,10 @@ class Renderer {
 
   DepthTarget shadow_map_;
   RenderTarget light_map_[2];  // ping-pong; [0] receives the irradiance
+  // The running weighted sum of blur stages, ping-ponged with the light maps: blur_output_[i]
+  // writes light_map_[i] and stage_sum_[i] in one draw. The final pass reads the last sum.
+  RenderTarget stage_sum_[2];
+  MrtFramebuffer blur_output_[2];
   RenderTarget stretch_map_;
   DepthBuffer cull_mask_;                       // shared depth of both light maps
   std::vector<BlurPassKernel> medium_kernels_;  // for the medium LOD's pass count
@@ -138,7 +142,11 @@ class Renderer {
   const Texture2D* kernel_size_map_ = nullptr;
   Texture2D preintegrated_lut_;
   glm::vec2 lut_curvature_range_{0.0f, 1.0f};
-  int final_light_map_ = 0;  // which of light_map_ the final pass sampled
+  int final_light_map_ = 0;          // which of light_map_ / stage_sum_ the final pass sampled
+  bool final_is_stage_sum_ = false;  // the last refresh blurred: the final pass reads the sum
+  const RenderTarget& finalLightMap() const {
+    return final_is_stage_sum_ ? stage_sum_[final_light_map_] : light_map_[final_light_map_];
+  }
   PassTimer timer_;
   int frame_ = 0;
   std::vector<std::string> warnings_;
