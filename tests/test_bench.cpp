@@ -71,6 +71,13 @@ TEST(BenchSweep, OneFactorAtATimeAroundHighPlusEveryPreset) {
       presets.insert(c.label);
       continue;
     }
+    if (c.axis == "candidates") {
+      // The cheap corner: light map, pass count and 8 taps set together.
+      EXPECT_EQ(c.settings.poisson_taps, 8) << c.label;
+      EXPECT_LE(c.settings.light_map_size, 1024) << c.label;
+      EXPECT_GE(c.settings.blur_passes, 1) << c.label;
+      continue;
+    }
     // Exactly the named factor differs from high.
     const RenderSettings& s = c.settings;
     const bool technique = s.technique != high.technique;

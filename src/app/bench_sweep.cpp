@@ -231,6 +231,21 @@ std::vector<BenchConfig> designSweep(const BoardConfig& board, const GlCapabilit
       vary("taps", "taps " + std::to_string(t), [t](RenderSettings* s) { s->poisson_taps = t; });
     }
   }
+  if (!options.quick) {
+    // The cheap corner, where presets for weak boards live: the one-axis sweeps above all
+    // keep the anchor's light map, so they cannot show what a small map with few passes buys.
+    for (int size : {256, 512, 1024}) {
+      if (size > max_light_map) continue;
+      for (int k : {1, 2, 3}) {
+        vary("candidates", std::to_string(size) + ", " + std::to_string(k) + "x8",
+             [size, k](RenderSettings* s) {
+               s->light_map_size = size;
+               s->blur_passes = k;
+               s->poisson_taps = 8;
+             });
+      }
+    }
+  }
   const LightMapFormatPreference anchor_format = resolvedFormat(anchor.light_map_format, caps);
   for (LightMapFormatPreference f :
        {LightMapFormatPreference::kRgba8, LightMapFormatPreference::kRgba16f}) {
