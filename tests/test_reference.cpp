@@ -67,6 +67,65 @@ TEST(ReferenceScene, ShadowOfASmallOccluderMatchesItsProjectedFootprint) {
   EXPECT_GT(shadowed, 50);
 }
 
+TEST(ReferenceScene, HairTransmitsOneMinusItsColouredOpacityPerLayer) {
+  // Two stacked hair cards over a lit plane, light straight down: behind one card the plane
+  // keeps 1 - a (1 - c) of its light per channel, behind both the product; opaque geometry
+  // still blocks. Hair is not an opaque hit for primary rays.
+  Scene scene;
+  SceneObject ground;
+  ground.mesh = test::makePlaneMesh(0.1f, 10);
+  SceneObject card;
+  card.mesh = test::makePlaneMesh(0.02f, 1, 0.01f, -0.01f);  // x in [-20, 0] mm
+  card.role = MeshRole::kHair;
+  card.material.base_color_factor = glm::vec4(0.6f, 0.4f, 0.2f, 0.5f);
+  SceneObject upper = card;
+  upper.mesh = test::makePlaneMesh(0.01f, 1, 0.02f, -0.015f);  // x in [-20, -10] mm
+  scene.objects = {ground, card, upper};
+  DirectionalLight light;
+  light.direction = {0.0f, 0.0f, 1.0f};
+  light.casts_shadow = true;
+  scene.lights = {light};
+  const ReferenceScene traced(scene);
+  auto irradianceAt = [&](double x) {
+    const std::optional<SurfaceHit> hit =
+        traced.trace({{x, 0.0, 0.05}, {0, 0, -1}, 0.0, 1.0}, true);
+    EXPECT_TRUE(hit.has_value());
+    EXPECT_EQ(hit->object, 0u) << "hair is not an opaque hit";
+    return traced.irradiance(*hit, traced.shadingNormal(*hit));
+  };
+  const glm::dvec3 one = glm::dvec3(1.0) - 0.5 * (glm::dvec3(1.0) - glm::dvec3(0.6, 0.4, 0.2));
+  const SurfaceIrradiance open = irradianceAt(0.01);
+  const SurfaceIrradiance single = irradianceAt(-0.005);
+  const SurfaceIrradiance both = irradianceAt(-0.015);
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_NEAR(open.irradiance[c], 1.0, 1e-12);
+    EXPECT_NEAR(single.irradiance[c], one[c], 1e-6) << c;
+    EXPECT_NEAR(both.irradiance[c], one[c] * one[c], 1e-6) << c;
+  }
+  EXPECT_NEAR(single.visibility[0], (one.r + one.g + one.b) / 3.0, 1e-6);
+  // The layers a camera ray crosses, front to back.
+  const auto layers = traced.hairLayers({{-0.015, 0.0, 0.05}, {0, 0, -1}, 0.0, 1.0});
+  ASSERT_EQ(layers.size(), 2u);
+  EXPECT_EQ(layers[0].hit.object, 2u);
+  EXPECT_EQ(layers[1].hit.object, 1u);
+  EXPECT_NEAR(layers[0].color.a, 0.5, 1e-6);
+
+  // In the image, skin seen through hair is not skin to measure: the mask leaves it out.
+  scene.objects[0].role = MeshRole::kSkin;
+  scene.camera.position = {0.0f, 0.0f, 0.15f};
+  scene.camera.target = {0.0f, 0.0f, 0.0f};
+  scene.camera.up = {0.0f, 1.0f, 0.0f};
+  scene.camera.vertical_fov_deg = 20.0f;
+  ReferenceOptions options;
+  options.width = options.height = 32;
+  options.use_cache = false;
+  options.sample_spacing_mm = 2.0;
+  const ReferenceImage image = renderReference(scene, options);
+  // Columns left of centre look through the card (x < 0), right of centre at open skin.
+  EXPECT_EQ(image.mask[16 * 32 + 10], 0);
+  EXPECT_EQ(image.mask[16 * 32 + 24], 255);
+}
+
 // The final pass's formulas, written out again from shaders_es/final.frag.
 double expectedSpecular(const glm::dvec3& n, const glm::dvec3& l, const glm::dvec3& v, double m,
                         double rho_s) {

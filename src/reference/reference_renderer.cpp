@@ -2,6 +2,7 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdlib>
@@ -20,7 +21,7 @@ namespace {
 namespace rs = reference_shading;
 
 // Bump when the algorithm changes what it computes, so old cache files stop matching.
-constexpr std::uint32_t kReferenceAlgorithmVersion = 2;
+constexpr std::uint32_t kReferenceAlgorithmVersion = 3;  // 3: translucent hair
 
 // Runs body(i) for i in [0, count) on `threads` threads, handing out chunks of `chunk`.
 template <typename Body>
@@ -408,12 +409,41 @@ ReferenceImage renderReference(const Scene& scene, const ReferenceOptions& optio
       tone_mapped = true;
       if (s.skin) image.mask[i] = 255;
     }
+    glm::dvec3 display;
     for (int c = 0; c < 3; ++c) {
       image.linear_rgb[3 * i + c] = static_cast<float>(color[c]);
       // The background is the clear colour: sRGB-encoded, not tone mapped.
-      const double display = tone_mapped ? rs::toneMap(color[c]) : color[c];
-      image.srgb_rgba[4 * i + c] = rs::toUnorm8(rs::srgbEncode(display));
+      display[c] = rs::srgbEncode(tone_mapped ? rs::toneMap(color[c]) : color[c]);
     }
+    // Hair in front, blended over back to front on the encoded colour, as the final pass
+    // blends its cards into the 8-bit image. Pixels it covers are not skin to measure.
+    Ray ray = pixelRay(static_cast<double>(i % static_cast<std::size_t>(width)) + 0.5,
+                       static_cast<double>(i / static_cast<std::size_t>(width)) + 0.5);
+    if (hits[i]) ray.t_max = hits[i]->t;
+    const std::vector<HairLayer> layers = traced.hairLayers(ray);
+    double transmitted = 1.0;
+    for (auto it = layers.rbegin(); it != layers.rend(); ++it) {
+      const ObjectShading& s = shading[it->hit.object];
+      glm::dvec3 n = traced.shadingNormal(it->hit);
+      const glm::dvec3 v = glm::normalize(eye - it->hit.position);
+      if (glm::dot(n, v) < 0.0) n = -n;  // cards are seen from both sides
+      const SurfaceIrradiance e = traced.irradiance(it->hit, n);
+      glm::dvec3 hair = glm::dvec3(it->color) * e.irradiance;
+      const auto& lights = traced.lights();
+      for (std::size_t l = 0; l < lights.size(); ++l) {
+        hair += lights[l].radiance * (rs::kelemenSzirmayKalos(n, lights[l].direction, v,
+                                                              s.roughness, s.specular_intensity) *
+                                      e.visibility[l]);
+      }
+      const double alpha = std::clamp(it->color.a, 0.0, 1.0);
+      for (int c = 0; c < 3; ++c) {
+        const double encoded = rs::srgbEncode(rs::toneMap(hair[c] * exposure));
+        display[c] = alpha * encoded + (1.0 - alpha) * display[c];
+      }
+      transmitted *= 1.0 - alpha;
+    }
+    if (transmitted < 0.98) image.mask[i] = 0;
+    for (int c = 0; c < 3; ++c) image.srgb_rgba[4 * i + c] = rs::toUnorm8(display[c]);
     image.srgb_rgba[4 * i + 3] = 255;
   });
   image.compute_seconds = secondsSince(start);

@@ -10,7 +10,9 @@
 //   shadows only the first caster, with a shadow map, and only the first 4 lights);
 // - the specular term of a shadowed light uses the ray-cast visibility at the pixel (the GPU
 //   recovers it from the blurred light map);
-// - only skin objects are diffused; other objects (hair, eyes) get their own irradiance;
+// - only skin objects are diffused; other objects (hair, eyes) get their own irradiance; hair
+//   is translucent: blended over what is behind it, and in shadows a transmittance per layer
+//   (the GPU sums the layers' opacities into one map, the hybrid projective approximation);
 // - normal maps and kernel-size maps are ignored: the truth uses the mesh's normals and one
 //   profile everywhere.
 #pragma once
@@ -46,9 +48,9 @@ struct ReferenceImage {
   int height = 0;
   std::vector<float> linear_rgb;        // before tone mapping, row 0 at the top
   std::vector<std::uint8_t> srgb_rgba;  // what the final pass writes, row 0 at the top
-  std::vector<std::uint8_t> mask;       // 255 where a skin object covers the pixel centre
-  double seconds = 0.0;                 // this call's wall time (a cache load when from_cache)
-  double compute_seconds = 0.0;         // the computation's wall time, also when cached
+  std::vector<std::uint8_t> mask;  // 255 where skin covers the pixel centre, < 2% hair in front
+  double seconds = 0.0;            // this call's wall time (a cache load when from_cache)
+  double compute_seconds = 0.0;    // the computation's wall time, also when cached
   bool from_cache = false;
   std::size_t surface_samples = 0;
   std::uint64_t key = 0;              // referenceKey() of the inputs

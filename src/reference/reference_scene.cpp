@@ -13,6 +13,7 @@ bool finite(const glm::dvec3& v) {
 
 ReferenceScene::ReferenceScene(const Scene& scene) : scene_(&scene) {
   std::vector<BvhTriangle> triangles;
+  std::vector<BvhTriangle> hair_triangles;
   glm::dvec3 lo(1e300), hi(-1e300);
   for (std::uint32_t o = 0; o < scene.objects.size(); ++o) {
     const SceneObject& object = scene.objects[o];
@@ -37,6 +38,12 @@ ReferenceScene::ReferenceScene(const Scene& scene) : scene_(&scene) {
       if (!finite(tri.a) || !finite(tri.b) || !finite(tri.c)) continue;
       lo = glm::min(lo, glm::min(tri.a, glm::min(tri.b, tri.c)));
       hi = glm::max(hi, glm::max(tri.a, glm::max(tri.b, tri.c)));
+      if (object.role == MeshRole::kHair) {
+        hair_triangles.push_back(tri);
+        hair_object_.push_back(o);
+        hair_local_.push_back(t);
+        continue;
+      }
       triangles.push_back(tri);
       triangle_object_.push_back(o);
       triangle_local_.push_back(t);
@@ -45,8 +52,11 @@ ReferenceScene::ReferenceScene(const Scene& scene) : scene_(&scene) {
   }
   // Shadow rays start this far off the surface: far above double rounding at the scene's size,
   // far below anything the profile or a pixel resolves (1 µm for a 0.2 m head).
-  if (!triangles.empty()) ray_offset_m_ = std::max(1e-5 * glm::length(hi - lo), 1e-9);
+  if (!triangles.empty() || !hair_triangles.empty()) {
+    ray_offset_m_ = std::max(1e-5 * glm::length(hi - lo), 1e-9);
+  }
   bvh_ = TriangleBvh(std::move(triangles));
+  hair_bvh_ = TriangleBvh(std::move(hair_triangles));
   for (const DirectionalLight& light : scene.lights) {
     Light l;
     const glm::dvec3 d(light.direction);
@@ -86,6 +96,59 @@ std::optional<SurfaceHit> ReferenceScene::trace(const Ray& ray, bool cull_back_f
       surfacePoint(triangle_object_[h->triangle], triangle_local_[h->triangle], h->u, h->v);
   hit.t = h->t;
   return hit;
+}
+
+std::vector<HairLayer> ReferenceScene::hairLayers(const Ray& ray) const {
+  std::vector<HairLayer> layers;
+  if (hair_bvh_.triangleCount() == 0) return layers;
+  Ray rest = ray;
+  while (static_cast<int>(layers.size()) < kMaxHairLayers) {
+    const std::optional<RayHit> h = hair_bvh_.closestHit(rest, false);
+    if (!h) break;
+    HairLayer layer;
+    layer.hit = surfacePoint(hair_object_[h->triangle], hair_local_[h->triangle], h->u, h->v);
+    layer.hit.t = h->t;
+    layer.color = baseColor(layer.hit);
+    layers.push_back(layer);
+    // On past this hit; the step is tiny against any card spacing, far above rounding.
+    const double length = glm::length(ray.direction);
+    rest.t_min = h->t + (length > 0.0 ? ray_offset_m_ / length : 1e-12);
+  }
+  return layers;
+}
+
+glm::dvec4 ReferenceScene::baseColor(const SurfaceHit& hit) const {
+  const Material& m = scene_->objects[hit.object].material;
+  glm::dvec4 c(m.base_color_factor);
+  if (!m.base_color || m.base_color->empty()) return c;
+  const Image& image = *m.base_color;
+  const glm::dvec2 uv = uv0(hit);
+  if (!std::isfinite(uv.x) || !std::isfinite(uv.y)) return c;
+  // Bilinear with repeat, texel centres at half-integers, as GL_REPEAT + GL_LINEAR.
+  const double x = uv.x * image.width - 0.5, y = uv.y * image.height - 0.5;
+  const double fx = std::floor(x), fy = std::floor(y);
+  const double ax = x - fx, ay = y - fy;
+  auto wrap = [](double v, int n) {
+    const long long i = static_cast<long long>(v) % n;
+    return static_cast<int>(i < 0 ? i + n : i);
+  };
+  glm::dvec4 texel(0.0);
+  for (int dy = 0; dy < 2; ++dy) {
+    for (int dx = 0; dx < 2; ++dx) {
+      const int tx = wrap(fx + dx, image.width), ty = wrap(fy + dy, image.height);
+      const double w = (dx ? ax : 1.0 - ax) * (dy ? ay : 1.0 - ay);
+      glm::dvec4 t;
+      for (int k = 0; k < 3; ++k) {
+        const double v = image.at(tx, ty, image.channels >= 3 ? k : 0) / 255.0;
+        t[k] = v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4);
+      }
+      t.a = image.channels == 4 || image.channels == 2
+                ? image.at(tx, ty, image.channels - 1) / 255.0
+                : 1.0;
+      texel += w * t;
+    }
+  }
+  return c * texel;
 }
 
 glm::dvec3 ReferenceScene::shadingNormal(const SurfaceHit& hit) const {
@@ -133,7 +196,13 @@ SurfaceIrradiance ReferenceScene::irradiance(const SurfaceHit& hit,
       result.visibility[i] = 0.0;
       continue;
     }
-    result.irradiance += light.radiance * n_dot_l;
+    glm::dvec3 transmittance(1.0);
+    for (const HairLayer& layer : hairLayers(ray)) {
+      transmittance *= glm::clamp(
+          glm::dvec3(1.0) - layer.color.a * (glm::dvec3(1.0) - glm::dvec3(layer.color)), 0.0, 1.0);
+    }
+    result.visibility[i] = (transmittance.r + transmittance.g + transmittance.b) / 3.0;
+    result.irradiance += light.radiance * n_dot_l * transmittance;
   }
   return result;
 }

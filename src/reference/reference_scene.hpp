@@ -1,6 +1,8 @@
 // The scene as the reference renderer traces it: every object's triangles in world space in
-// double precision under one BVH, with what a hit needs for shading (interpolated normal, uv0,
-// the object's material) and irradiance with ray-cast shadows.
+// double precision, opaque ones under one BVH and hair (translucent, alpha-textured cards or
+// strands) under another, with what a hit needs for shading (interpolated normal, uv0, the
+// object's material) and irradiance with ray-cast shadows: opaque casters block, hair
+// transmits 1 - alpha * (1 - colour) per channel per layer, as light through a strand does.
 #pragma once
 
 #include <cstdint>
@@ -23,15 +25,30 @@ struct SurfaceHit {
 
 struct SurfaceIrradiance {
   glm::dvec3 irradiance{0.0};      // Σ radiance · max(N·L, 0) · V
-  std::vector<double> visibility;  // per light: 1 lit, 0 shadowed or facing away (casters);
+  std::vector<double> visibility;  // per light: 1 lit, 0 shadowed or facing away (casters),
+                                   // the mean hair transmittance between (through hair);
                                    // always 1 for lights that cast no shadow
+};
+
+// One hair surface a ray crosses: where, and its colour (linear) and alpha there.
+struct HairLayer {
+  SurfaceHit hit;
+  glm::dvec4 color{0.0};
 };
 
 class ReferenceScene {
  public:
   explicit ReferenceScene(const Scene& scene);
 
+  // The closest opaque surface (hair is not opaque: see hairLayers).
   std::optional<SurfaceHit> trace(const Ray& ray, bool cull_back_faces) const;
+  // Every hair surface on the ray with t in (t_min, t_max), front to back, both faces (at most
+  // kMaxHairLayers).
+  std::vector<HairLayer> hairLayers(const Ray& ray) const;
+  static constexpr int kMaxHairLayers = 64;
+  // Base colour factor times the base-colour texture (sRGB decoded, bilinear, repeating) at
+  // the hit: the hair's colour and alpha.
+  glm::dvec4 baseColor(const SurfaceHit& hit) const;
   // The mesh's vertex normals (through the model's normal matrix) interpolated and normalised;
   // zero where they cancel or are not finite, the way the shaders treat such normals.
   glm::dvec3 shadingNormal(const SurfaceHit& hit) const;
@@ -67,8 +84,11 @@ class ReferenceScene {
   std::vector<std::uint32_t> triangle_object_;  // global triangle → object
   std::vector<std::uint32_t> triangle_local_;   // global triangle → triangle in its mesh
   std::vector<Light> lights_;
+  std::vector<std::uint32_t> hair_object_;  // hair hierarchy's triangle → object
+  std::vector<std::uint32_t> hair_local_;
   double ray_offset_m_ = 1e-6;
   TriangleBvh bvh_;
+  TriangleBvh hair_bvh_;
 };
 
 }  // namespace skin
