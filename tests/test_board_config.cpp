@@ -291,8 +291,9 @@ TEST(BadConfig, MapSizeNotAPowerOfTwo) {
 TEST(BadConfig, LightMapLargerThanTheBoardAllows) {
   Json j = genericMesa();
   j["max_light_map_size"] = 512;
+  // The first preset in file order that breaks the limit is named.
   EXPECT_EQ(errorOf(j),
-            "board_configs/rpi4.json: presets.high.light_map_size: 1024 exceeds "
+            "board_configs/rpi4.json: presets.medium.light_map_size: 1024 exceeds "
             "max_light_map_size 512");
 }
 
@@ -309,7 +310,7 @@ TEST(BadConfig, CheaperLodLevelMustBeCheaper) {
   j["presets"]["high"]["lod"]["medium_blur_passes"] = 5;
   EXPECT_EQ(errorOf(j),
             "board_configs/rpi4.json: presets.high.lod.medium_blur_passes: 5 is out of range [0, "
-            "4]");
+            "3]");
 }
 
 TEST(BadConfig, ProvenanceNamesNoKey) {
