@@ -43,9 +43,15 @@ print(f"GL_RENDERER: {r['gl_renderer']} ({r['platform']}, {r['timing_method']})"
 front, nocull = median_of("front", ts), median_of("front_nocull", ts)
 print(f"front view texture-space ms: culled {front:.1f}, --no-cull {nocull:.1f}, ratio {front / nocull:.3f} (goal <= 0.37)")
 print(f"  texel fraction kept: {r['frames'][-1]['texel_fraction']:.3f}")
+for name in ("front", "front_nocull"):
+    per_pass = {p: round(median_of(name, {p}), 1) for p in ("cull", "irradiance", "blur")}
+    print(f"  {name}: {per_pass}")
 far, plain = median_of("far"), median_of("far_plain")
 fr = load("far")["frames"][-1]
 print(f"far view frame ms (wall, to glFinish): texture-space {far:.1f} (lod {fr['lod']}, reused {fr['lightmap_reused']}), plain {plain:.1f}, ratio {far / plain:.3f} (goal <= 1.1)")
+everything = {"shadow", "hair_shadow", "cull", "irradiance", "blur", "final"}
+far_gpu, plain_gpu = median_of("far", everything), median_of("far_plain", everything)
+print(f"far view GPU time of all passes: texture-space {far_gpu:.1f}, plain {plain_gpu:.1f}, ratio {far_gpu / plain_gpu:.3f}")
 away = median_of("away", ts)
 print(f"head off-screen texture-space ms: {away:.2f} (passes: {[p['name'] for p in load('away')['frames'][-1]['passes']]})")
 PY
