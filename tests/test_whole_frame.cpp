@@ -6,6 +6,7 @@
 
 #include "gl/objects.hpp"
 #include "gl_test_env.hpp"
+#include "render/image_io.hpp"
 #include "render/renderer.hpp"
 #include "scene/default_head.hpp"
 #include "test_scenes.hpp"
@@ -117,6 +118,28 @@ TEST_F(WholeFrameTest, FramesHoldNoExtraGlObjects) {
     EXPECT_EQ(renderer.renderTargetBytes(), bytes);
   }
   EXPECT_EQ(liveGlObjects(), before);
+}
+
+TEST_F(WholeFrameTest, BlitOfTheFinalImageEqualsItsReadBack) {
+  // What a display gets (a GPU blit into its framebuffer) is the image the PNG gets.
+  Renderer renderer(caps(), makeDefaultHeadScene({16, 64, 32, true}), smallSettings(1));
+  renderer.renderFrame();
+  const std::vector<std::uint8_t> read_back = renderer.finalImageRgba8();
+  RenderTarget screen(200, 120, formats::kRgba8, DepthAttachment::kNone, "test screen");
+  renderer.blitFinalImage(screen.framebuffer(), 200, 120);
+  // readRgba8 is bottom-up; the read-back is top-down.
+  const std::vector<std::uint8_t> blitted = flipRows(screen.readRgba8(), 200, 120, 4);
+  EXPECT_EQ(blitted, read_back);
+  // Scaled to a display twice the size: the same picture, so the same mean colour.
+  RenderTarget big(400, 240, formats::kRgba8, DepthAttachment::kNone, "test display");
+  renderer.blitFinalImage(big.framebuffer(), 400, 240);
+  const std::vector<std::uint8_t> scaled = big.readRgba8();
+  for (int c = 0; c < 3; ++c) {
+    double a = 0.0, b = 0.0;
+    for (std::size_t i = c; i < read_back.size(); i += 4) a += read_back[i];
+    for (std::size_t i = c; i < scaled.size(); i += 4) b += scaled[i];
+    EXPECT_NEAR(b / (scaled.size() / 4), a / (read_back.size() / 4), 1.0) << c;
+  }
 }
 
 TEST_F(WholeFrameTest, PlainTechniqueNeedsNoLightMap) {

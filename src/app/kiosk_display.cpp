@@ -19,59 +19,24 @@ class HeadlessDisplay final : public KioskDisplay {
   std::unique_ptr<GlContext> context_;
 };
 
-// The renderer's final image reaches the screen through a CPU read-back, an upload into one
-// texture, and a blit to the default framebuffer (the GBM surface). A GPU handle to the final
-// target would save the round trip; the read-back is correct meanwhile.
+// The renderer's final image reaches the screen by one GPU blit from its final target to the
+// default framebuffer (the GBM surface), scaled if the mode differs from the render size: no
+// read-back, no upload, nothing leaves the GPU.
 class KmsDisplay final : public KioskDisplay {
  public:
   explicit KmsDisplay(std::unique_ptr<KmsOutput> output) : output_(std::move(output)) {}
-  ~KmsDisplay() override {
-    framebuffer_ = FramebufferName();  // GL objects go before the context
-    texture_ = TextureName();
-  }
   GlContext& context() override { return *output_; }
   int width() const override { return output_->width(); }
   int height() const override { return output_->height(); }
   bool paced() const override { return true; }
 
-  void present(const Renderer& renderer, int w, int h) override {
-    const std::vector<std::uint8_t> image = renderer.finalImageRgba8();
-    if (!texture_) {
-      texture_ = genTexture();
-      framebuffer_ = genFramebuffer();
-    }
-    glBindTexture(GL_TEXTURE_2D, texture_.get());
-    if (w != texture_width_ || h != texture_height_) {
-      glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, image.data());
-      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-      texture_width_ = w;
-      texture_height_ = h;
-      glBindFramebuffer(GL_READ_FRAMEBUFFER, framebuffer_.get());
-      glFramebufferTexture2D(GL_READ_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D,
-                             texture_.get(), 0);
-    } else {
-      glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-      glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, image.data());
-    }
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, framebuffer_.get());
-    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
-    glViewport(0, 0, output_->width(), output_->height());
-    // Row 0 of the image is the top; uploaded as-is it is the texture's bottom row, so the blit
-    // flips Y.
-    glBlitFramebuffer(0, 0, w, h, 0, output_->height(), output_->width(), 0, GL_COLOR_BUFFER_BIT,
-                      w == output_->width() && h == output_->height() ? GL_NEAREST : GL_LINEAR);
-    glBindFramebuffer(GL_FRAMEBUFFER, 0);
-    checkGl("kiosk present (upload + blit to the GBM surface)");
+  void present(const Renderer& renderer, int, int) override {
+    renderer.blitFinalImage(0, output_->width(), output_->height());
     output_->present();
   }
 
  private:
   std::unique_ptr<KmsOutput> output_;
-  TextureName texture_;
-  FramebufferName framebuffer_;
-  int texture_width_ = 0;
-  int texture_height_ = 0;
 };
 
 }  // namespace

@@ -70,6 +70,7 @@ class RenderTarget {
   void attachSharedDepth(GLuint depth_renderbuffer) const;
 
   void bindForDrawing() const;  // framebuffer + viewport
+  GLuint framebuffer() const { return framebuffer_.get(); }
   const Texture2D& texture() const { return color_; }
   int width() const { return color_.width(); }
   int height() const { return color_.height(); }

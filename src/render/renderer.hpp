@@ -54,6 +54,10 @@ class Renderer {
 
   // The final image, RGBA8 sRGB, row 0 at the top.
   std::vector<std::uint8_t> finalImageRgba8() const;
+  // Copies the final image into framebuffer `draw_framebuffer` (0: the window or GBM surface)
+  // over (0, 0)..(width, height), scaled with linear filtering when the sizes differ, on the
+  // GPU: a display needs no read-back. Leaves GL_FRAMEBUFFER bound to `draw_framebuffer`.
+  void blitFinalImage(GLuint draw_framebuffer, int width, int height) const;
   // The light map the final pass sampled, linear irradiance RGBA (alpha = coverage), row 0 =
   // v = 0. Empty for the plain technique.
   std::vector<float> lightMapLinear() const;
