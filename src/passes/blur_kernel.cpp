@@ -130,8 +130,9 @@ double profileEncircledEnergy(int channel, double r_mm) {
 // 2.7 mm) counts alike.
 const std::vector<double>& fitRadii() {
   static const std::vector<double> radii = [] {
-    std::vector<double> r;
     const int n = 240;
+    std::vector<double> r;
+    r.reserve(n);
     for (int i = 0; i < n; ++i) r.push_back(0.01 * std::pow(4000.0, i / (n - 1.0)));
     return r;
   }();
@@ -285,6 +286,7 @@ std::vector<double> fromIncrements(const std::vector<double>& log_increments) {
 StageFit fitStages(int passes) {
   // Start: a geometric ladder over the profile's own range of variances.
   std::vector<double> ladder;
+  ladder.reserve(static_cast<std::size_t>(passes));
   const double lo = 0.0484, hi = 7.41;
   for (int k = 0; k < passes; ++k) {
     ladder.push_back(passes == 1 ? std::sqrt(lo * hi) : lo * std::pow(hi / lo, k / (passes - 1.0)));
