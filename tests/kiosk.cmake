@@ -1,5 +1,5 @@
 # The kiosk (issue 7): pose-script interpolation (no GL), and the headless loop itself: a soak
-# with preset switching and LOD crossings, dump faults, recovery and SIGTERM (GL).
+# with preset switching and LOD crossings, dump faults, recovery, SIGTERM and SIGHUP (GL).
 set(SKIN_KIOSK_SRC
     ${CMAKE_SOURCE_DIR}/src/app/kiosk_loop.cpp ${CMAKE_SOURCE_DIR}/src/app/kiosk_display.cpp
     ${CMAKE_SOURCE_DIR}/src/app/kiosk_dump.cpp ${CMAKE_SOURCE_DIR}/src/app/kiosk_stats.cpp
@@ -8,3 +8,31 @@ set(SKIN_KIOSK_SRC
 skin_add_test(test_kiosk GL SOURCES test_kiosk.cpp ${SKIN_KIOSK_SRC}
               LIBS skin_render skin_gpio skin_kms)
 target_include_directories(test_kiosk PRIVATE ${CMAKE_SOURCE_DIR}/src/app)
+
+# The LeakSanitizer step's canary (scripts/test.sh --lsan-soak), in sanitizer builds only. It
+# runs KioskTest.DISABLED_LsanCanary..., which leaks from our code inside the loop, under the
+# step's ASAN_OPTIONS and LSAN_OPTIONS. It passes only when LeakSanitizer reports that leak with
+# our function as the allocating frame, and on OSMesa, where Mesa's own leaks are, only when
+# tests/lsan_mesa.supp was also in effect. A step with leak detection off, or with
+# suppressions that hide our code, therefore fails. `test.sh --sanitize` turns leaks off and
+# leaves the canary out.
+if(SKIN_SANITIZE)
+  set(canary_platforms egl)
+  if(OSMESA_FOUND)
+    list(APPEND canary_platforms osmesa)
+  endif()
+  set(canary_report
+      "Direct leak of [0-9]+ byte\\(s\\) in [0-9]+ object\\(s\\) allocated from:\n[^\n]* in operator new[^\n]*\n[^\n]* in lsanCanaryLeak ")
+  foreach(p ${canary_platforms})
+    set(expected "${canary_report}")
+    if(p STREQUAL "osmesa")
+      string(APPEND expected ".*Suppressions used:.* libOSMesa\\.so")
+    endif()
+    add_test(NAME ${p}.LsanCanary.LeakFromOurCodeIsReported
+             COMMAND test_kiosk --gtest_also_run_disabled_tests
+                     --gtest_filter=KioskTest.DISABLED_LsanCanary*)
+    set_tests_properties(${p}.LsanCanary.LeakFromOurCodeIsReported PROPERTIES
+                         ENVIRONMENT "SKIN_TEST_PLATFORM=${p}"
+                         PASS_REGULAR_EXPRESSION "${expected}")
+  endforeach()
+endif()

@@ -5,6 +5,7 @@
 // broken file costs one warning and changes nothing.
 #include <gtest/gtest.h>
 
+#include <dlfcn.h>
 #include <signal.h>
 #include <sys/mount.h>
 #include <sys/stat.h>
@@ -106,6 +107,31 @@ PlatformChoice testPlatform() {
   if (requested) parsePlatformChoice(requested, &choice);
   return choice;
 }
+
+// Mesa's EGL dlcloses its DRI driver at eglTerminate. Under LeakSanitizer that unmaps the
+// driver's globals before the check at exit, so what they still point to is reported as leaked
+// from an "<unknown module>" that no suppression can name (or, with the addresses reused, from
+// this binary). Opened once more with RTLD_NODELETE the driver stays mapped and its globals stay
+// roots, as they are in a process that never terminates its display.
+class KeepEglDriverLoadedUnderSanitizers : public ::testing::Environment {
+ public:
+  void SetUp() override {
+    if (!test::underAddressSanitizer() || testPlatform() != PlatformChoice::kEgl) return;
+    std::vector<std::string> attempts;
+    const auto context = createHeadlessContext(PlatformChoice::kEgl, &attempts);
+    std::ifstream maps("/proc/self/maps");
+    for (std::string line; std::getline(maps, line);) {
+      const std::size_t slash = line.find('/');
+      if (slash == std::string::npos) continue;
+      const std::string path = line.substr(slash);
+      if (path.find("_dri.so") == std::string::npos && path.find("libgallium") == std::string::npos)
+        continue;
+      dlopen(path.c_str(), RTLD_NOW | RTLD_NOLOAD | RTLD_NODELETE);
+    }
+  }
+};
+::testing::Environment* const kKeepEglDriverLoaded =
+    ::testing::AddGlobalTestEnvironment(new KeepEglDriverLoadedUnderSanitizers);
 
 class KioskTest : public ::testing::Test {
  protected:
@@ -671,6 +697,28 @@ TEST_F(KioskTest, SighupToANewTargetFpsKeepsTheFrameClockContinuous) {
     const double step = direction * (orbit_deg[i] - orbit_deg[i - 1]);
     EXPECT_NEAR(step, i <= 11 ? 1.0 : 0.5, 0.01) << "frame " << i;
   }
+}
+
+// The LeakSanitizer step's canary, run only by tests/kiosk.cmake in sanitizer builds: a frame
+// hook that leaks a copy of every frame's stats from our code, inside the loop, with Mesa's
+// libraries loaded. Under tests/lsan_mesa.supp the leak must still be reported, so the
+// suppressions cannot hide ours.
+[[gnu::noinline]] void lsanCanaryLeak(const FrameStats& stats) {
+  static_cast<void>(new FrameStats(stats));  // never deleted: the leak the step must report
+}
+
+TEST_F(KioskTest, DISABLED_LsanCanaryLeakFromOurCodeIsReported) {
+  KioskOptions o = smallKiosk();
+  o.quality = "low";
+  o.frames = 10;
+  KioskHooks hooks;
+  hooks.log = [](const std::string&) {};
+  hooks.on_frame = [](std::int64_t, const Renderer&, const FrameStats& stats) {
+    lsanCanaryLeak(stats);
+  };
+  KioskReport report;
+  ASSERT_EQ(runKioskLoop(o, hooks, &report), 0);
+  EXPECT_EQ(report.frames, 10);
 }
 
 TEST_F(KioskTest, NoDrmDeviceIsOneClearErrorAndExitCodeTwo) {
