@@ -1,20 +1,36 @@
 #!/usr/bin/env bash
 # Sets up, builds and runs every test on both headless platforms (EGL and OSMesa, Mesa's
 # llvmpipe). `--sanitize` builds with AddressSanitizer + UndefinedBehaviorSanitizer into
-# build-asan/ instead.
+# build-asan/ instead. `--lsan-soak` reuses that tree for LeakSanitizer on the kiosk's
+# long-running tests (the soak, SIGTERM and SIGHUP) and a canary leak that must be reported.
+# SKIN_BUILD_DIR overrides the build folder (for a second checkout or a tree of one's own).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install_deps.sh
-dir=build-test
+mode="${1:-}"
+dir=${SKIN_BUILD_DIR:-build-test}
 flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo)
-if [ "${1:-}" = "--sanitize" ]; then
-  dir=build-asan
+targets=()
+select=()
+if [ "$mode" = "--sanitize" ] || [ "$mode" = "--lsan-soak" ]; then
+  dir=${SKIN_BUILD_DIR:-build-asan}
   flags=(-DCMAKE_BUILD_TYPE=Debug -DSKIN_SANITIZE=ON)
-  # llvmpipe's JIT and Mesa's caches keep allocations alive until exit: leak reports there are
-  # the driver's, not ours (our GL objects are counted by the tests themselves).
-  export ASAN_OPTIONS=detect_leaks=0:abort_on_error=1
   export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 fi
+if [ "$mode" = "--sanitize" ]; then
+  # llvmpipe's JIT and Mesa's caches keep allocations alive until exit, so a leak report from
+  # the whole suite is mostly the driver's. --lsan-soak checks leaks where they matter, with
+  # the driver's leaks suppressed by library. The canary needs leak detection, so it is skipped here.
+  export ASAN_OPTIONS=detect_leaks=0:abort_on_error=1
+  select=(-E '^(egl|osmesa)\.LsanCanary\.')
+elif [ "$mode" = "--lsan-soak" ]; then
+  # tests/lsan_mesa.supp names only Mesa's libraries. The LsanCanary tests fail the step when
+  # leak detection is off or the suppressions would hide a leak from our code.
+  export ASAN_OPTIONS=detect_leaks=1:abort_on_error=0
+  export LSAN_OPTIONS="suppressions=$PWD/tests/lsan_mesa.supp:print_suppressions=1"
+  targets=(--target test_kiosk skinrender)
+  select=(-R '^(egl|osmesa)\.(KioskTest\.(Soak|Sigterm|Sighup)|LsanCanary\.)')
+fi
 cmake -S . -B "$dir" "${flags[@]}" >/dev/null
-cmake --build "$dir" -j"$(nproc)"
-ctest --test-dir "$dir" -j"$(nproc)" --output-on-failure --timeout 600
+cmake --build "$dir" "${targets[@]}" -j"$(nproc)"
+ctest --test-dir "$dir" -j"$(nproc)" --output-on-failure --timeout 600 "${select[@]}"
