@@ -487,6 +487,23 @@ std::string presetOfFrame(const Renderer& r) {
   return plan.count(PassKind::kBlur) == 2 ? "high" : "medium";
 }
 
+// Hooks wired to the real signal handlers, recording the log lines and each frame's preset.
+struct SignalledRun {
+  KioskHooks hooks;
+  std::vector<std::string> lines;
+  std::vector<std::string> presets;
+  SignalledRun() {
+    hooks.log = [this](const std::string& line) { lines.push_back(line); };
+    hooks.stop = &kioskSignals().stop;
+    hooks.reload = &kioskSignals().reload;
+    hooks.on_frame = [this](std::int64_t, const Renderer& r, const FrameStats&) {
+      presets.push_back(presetOfFrame(r));
+    };
+  }
+  SignalledRun(const SignalledRun&) = delete;
+  SignalledRun& operator=(const SignalledRun&) = delete;
+};
+
 std::vector<std::string> warningLines(const std::vector<std::string>& lines) {
   std::vector<std::string> warnings;
   for (const auto& l : lines) {
@@ -513,21 +530,16 @@ TEST_F(KioskTest, SighupRereadsTheBoardFileAtTheNextFrame) {
   o.stats_json = (dir_ / "stats.json").string();
   const int baseline = liveGlObjects();
   KioskSignalHandlers handlers;
-  KioskHooks hooks;
-  std::vector<std::string> lines;
-  hooks.log = [&](const std::string& line) { lines.push_back(line); };
-  hooks.stop = &kioskSignals().stop;
-  hooks.reload = &kioskSignals().reload;
+  SignalledRun run;
+  KioskHooks& hooks = run.hooks;
+  std::vector<std::string>& lines = run.lines;
   hooks.before_frame = [&](std::int64_t f) {
     if (f == 10) {
       writeBoard(switchlessBoard("high", 60));
       raise(SIGHUP);
     }
   };
-  std::vector<std::string> presets;
-  hooks.on_frame = [&](std::int64_t, const Renderer& r, const FrameStats&) {
-    presets.push_back(presetOfFrame(r));
-  };
+  const std::vector<std::string>& presets = run.presets;
   KioskReport report;
   ASSERT_EQ(runKioskLoop(o, hooks, &report), 0);
   EXPECT_EQ(report.frames, 30);
@@ -553,11 +565,9 @@ TEST_F(KioskTest, SighupWithABrokenBoardFileWarnsOnceAndKeepsTheBoardInUse) {
   o.frames = 30;
   o.stats_json = (dir_ / "stats.json").string();
   KioskSignalHandlers handlers;
-  KioskHooks hooks;
-  std::vector<std::string> lines;
-  hooks.log = [&](const std::string& line) { lines.push_back(line); };
-  hooks.stop = &kioskSignals().stop;
-  hooks.reload = &kioskSignals().reload;
+  SignalledRun run;
+  KioskHooks& hooks = run.hooks;
+  std::vector<std::string>& lines = run.lines;
   std::size_t warnings_after_first = 0;
   hooks.before_frame = [&](std::int64_t f) {
     if (f == 5) {  // cut off mid-write: not JSON
@@ -570,10 +580,7 @@ TEST_F(KioskTest, SighupWithABrokenBoardFileWarnsOnceAndKeepsTheBoardInUse) {
       raise(SIGHUP);
     }
   };
-  std::vector<std::string> presets;
-  hooks.on_frame = [&](std::int64_t, const Renderer& r, const FrameStats&) {
-    presets.push_back(presetOfFrame(r));
-  };
+  const std::vector<std::string>& presets = run.presets;
   KioskReport report;
   ASSERT_EQ(runKioskLoop(o, hooks, &report), 0);
   EXPECT_EQ(report.frames, 30);
@@ -603,11 +610,9 @@ TEST_F(KioskTest, SighupThatDropsTheSwitchKeepsTheSwitchInUse) {
   o.frames = 150;
   o.gpio_script = writeSwitchScript(150);  // low, and medium from frame 100
   KioskSignalHandlers handlers;
-  KioskHooks hooks;
-  std::vector<std::string> lines;
-  hooks.log = [&](const std::string& line) { lines.push_back(line); };
-  hooks.stop = &kioskSignals().stop;
-  hooks.reload = &kioskSignals().reload;
+  SignalledRun run;
+  KioskHooks& hooks = run.hooks;
+  std::vector<std::string>& lines = run.lines;
   hooks.before_frame = [&](std::int64_t f) {
     if (f == 20) {
       nlohmann::json board = testBoard();
@@ -616,10 +621,7 @@ TEST_F(KioskTest, SighupThatDropsTheSwitchKeepsTheSwitchInUse) {
       raise(SIGHUP);
     }
   };
-  std::vector<std::string> presets;
-  hooks.on_frame = [&](std::int64_t, const Renderer& r, const FrameStats&) {
-    presets.push_back(presetOfFrame(r));
-  };
+  const std::vector<std::string>& presets = run.presets;
   KioskReport report;
   ASSERT_EQ(runKioskLoop(o, hooks, &report), 0);
   EXPECT_EQ(report.frames, 150);

@@ -53,12 +53,16 @@ class PoissonBlurTest : public test::GlTest {
     k.radius_mm = radius_texels * mmPerTexel();
     return k;
   }
-  std::vector<float> blur(const std::vector<float>& source,
-                          const std::vector<BlurPassKernel>& kernels, int dilate_first) {
-    targets_[0].uploadRgbaFloat(source);
+  BlurInputs blurInputs() const {
     BlurInputs inputs;
     inputs.stretch_map = &stretch_;
     inputs.kernel_size_map = kernel_map_ ? &kernel_map_ : nullptr;
+    return inputs;
+  }
+  std::vector<float> blur(const std::vector<float>& source,
+                          const std::vector<BlurPassKernel>& kernels, int dilate_first) {
+    targets_[0].uploadRgbaFloat(source);
+    const BlurInputs inputs = blurInputs();
     int current = 0;
     for (std::size_t i = 0; i < kernels.size(); ++i) {
       pass_->run(targets_[current], targets_[1 - current], kernels[i], inputs,
@@ -77,9 +81,7 @@ class PoissonBlurTest : public test::GlTest {
         MrtFramebuffer(targets_[0].texture(), sums[0].texture(), 0, "test output 0"),
         MrtFramebuffer(targets_[1].texture(), sums[1].texture(), 0, "test output 1")};
     targets_[0].uploadRgbaFloat(source);
-    BlurInputs inputs;
-    inputs.stretch_map = &stretch_;
-    inputs.kernel_size_map = kernel_map_ ? &kernel_map_ : nullptr;
+    const BlurInputs inputs = blurInputs();
     int current = 0;
     for (std::size_t i = 0; i < kernels.size(); ++i) {
       pass_->runSummed(targets_[current], i == 0 ? nullptr : &sums[current].texture(),
