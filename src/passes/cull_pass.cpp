@@ -4,12 +4,42 @@ namespace skin {
 
 CullPass::CullPass()
     : program_("texture_space.vert", "cull.frag"),
-      gutter_program_("fullscreen.vert", "cull_gutter.frag"),
-      empty_vertex_array_(genVertexArray()) {}
+      ring_program_("cull_ring.vert", "cull_ring.frag") {}
 
-void CullPass::run(const RenderTarget& target, const std::vector<MeshDraw>& skin,
-                   const Texture2D* stretch_map, const glm::vec3& camera_position_head,
-                   float margin) const {
+void CullPass::setDilationRing(const std::vector<RingSpan>& spans, int size) {
+  std::vector<glm::vec2> triangles;
+  triangles.reserve(spans.size() * 6);
+  const float to_clip = 2.0f / static_cast<float>(size);
+  for (const RingSpan& s : spans) {
+    // Edges on texel boundaries: the quad covers exactly the centres x0..x1 of row y.
+    const float left = s.x0 * to_clip - 1.0f, right = (s.x1 + 1) * to_clip - 1.0f;
+    const float bottom = s.y * to_clip - 1.0f, top = (s.y + 1) * to_clip - 1.0f;
+    triangles.insert(
+        triangles.end(),
+        {{left, bottom}, {right, bottom}, {right, top}, {left, bottom}, {right, top}, {left, top}});
+  }
+  ring_vertex_count_ = static_cast<GLsizei>(triangles.size());
+  if (triangles.empty()) return;
+  if (!ring_vertex_array_) {
+    ring_vertex_array_ = genVertexArray();
+    ring_vertices_ = genBuffer();
+  }
+  glBindVertexArray(ring_vertex_array_.get());
+  glBindBuffer(GL_ARRAY_BUFFER, ring_vertices_.get());
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(triangles.size() * sizeof(glm::vec2)),
+               triangles.data(), GL_STATIC_DRAW);
+  const GLint location = glGetAttribLocation(ring_program_.name(), "a_position");
+  if (location < 0) throw GlError("cull_ring.vert: no attribute a_position");
+  glEnableVertexAttribArray(static_cast<GLuint>(location));
+  glVertexAttribPointer(static_cast<GLuint>(location), 2, GL_FLOAT, GL_FALSE, sizeof(glm::vec2),
+                        nullptr);
+  glBindVertexArray(0);
+  glBindBuffer(GL_ARRAY_BUFFER, 0);
+  checkGl("cull pass: dilation ring (" + std::to_string(spans.size()) + " spans)");
+}
+
+void CullPass::run(const RenderTarget& target, const std::vector<MeshDraw>& skin, bool with_ring,
+                   const glm::vec3& camera_position_head, float margin) const {
   target.bindForDrawing();
   glDisable(GL_CULL_FACE);
   glDisable(GL_BLEND);
@@ -19,12 +49,10 @@ void CullPass::run(const RenderTarget& target, const std::vector<MeshDraw>& skin
   glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);  // depth only: the mask
   glClearDepthf(1.0f);
   glClear(GL_DEPTH_BUFFER_BIT);
-  if (stretch_map) {
-    gutter_program_.use();
-    stretch_map->bind(unit::kStretch);
-    gutter_program_.set("u_stretch", unit::kStretch);
-    glBindVertexArray(empty_vertex_array_.get());
-    glDrawArrays(GL_TRIANGLES, 0, 3);
+  if (with_ring && ring_vertex_count_ > 0) {
+    ring_program_.use();
+    glBindVertexArray(ring_vertex_array_.get());
+    glDrawArrays(GL_TRIANGLES, 0, ring_vertex_count_);
     glBindVertexArray(0);
   }
   program_.use();

@@ -12,15 +12,24 @@ namespace skin {
 class CullPass {
  public:
   CullPass();
-  // `target`: a light map whose depth attachment is the shared cull mask. `stretch_map`: its
-  // blue channel marks the dilation ring (null when there is no blur).
-  void run(const RenderTarget& target, const std::vector<MeshDraw>& skin,
-           const Texture2D* stretch_map, const glm::vec3& camera_position_head, float margin) const;
+  // The dilation ring (gutter texels the first blur pass dilates into), as runs of texels per
+  // row of a `size`-texel light map: x0..x1 inclusive on row y. Static per light map: drawn
+  // as quads, it costs a few thousand thin triangles instead of a full-screen pass.
+  struct RingSpan {
+    int y, x0, x1;
+  };
+  void setDilationRing(const std::vector<RingSpan>& spans, int size);
+  // `target`: a light map whose depth attachment is the shared cull mask. `with_ring`: also
+  // keep the dilation ring (when a blur dilates).
+  void run(const RenderTarget& target, const std::vector<MeshDraw>& skin, bool with_ring,
+           const glm::vec3& camera_position_head, float margin) const;
 
  private:
   Program program_;
-  Program gutter_program_;
-  VertexArrayName empty_vertex_array_;
+  Program ring_program_;
+  VertexArrayName ring_vertex_array_;
+  BufferName ring_vertices_;
+  GLsizei ring_vertex_count_ = 0;
 };
 
 // State for the passes after culling: depth test EQUAL 0, no depth writes.

@@ -214,29 +214,36 @@ Renderer::Renderer(const GlCapabilities& caps, const Scene& scene, const RenderS
   }
 }
 
-// The stretch map's blue channel marks the gutter texels the first blur pass dilates into
-// (Chebyshev distance <= dilation_texels from a chart), so the cull pass can keep them.
+// The gutter texels the first blur pass dilates into (Chebyshev distance <= dilation_texels
+// from a chart), as runs per row, for the cull pass to keep as static geometry.
 void Renderer::markDilationRing() {
   const int size = stretch_map_.width();
-  std::vector<std::uint8_t> texels = stretch_map_.readRgba8();
+  const std::vector<std::uint8_t> texels = stretch_map_.readRgba8();
   const int reach = settings_.dilation ? settings_.dilation_texels : 0;
-  for (int y = 0; y < size; ++y) {
-    for (int x = 0; x < size; ++x) {
-      std::uint8_t* t = &texels[(static_cast<std::size_t>(y) * size + x) * 4];
-      t[2] = 0;
-      if (t[3] >= 128 || reach == 0) continue;
-      bool near_chart = false;
-      for (int dy = -reach; dy <= reach && !near_chart; ++dy) {
-        for (int dx = -reach; dx <= reach && !near_chart; ++dx) {
-          const int u = x + dx, v = y + dy;
-          if (u < 0 || v < 0 || u >= size || v >= size) continue;
-          near_chart = texels[(static_cast<std::size_t>(v) * size + u) * 4 + 3] >= 128;
+  auto chart = [&](int u, int v) {
+    return texels[(static_cast<std::size_t>(v) * size + u) * 4 + 3] >= 128;
+  };
+  std::vector<CullPass::RingSpan> spans;
+  for (int y = 0; y < size && reach > 0; ++y) {
+    int run_start = -1;
+    for (int x = 0; x <= size; ++x) {
+      bool ring = false;
+      if (x < size && !chart(x, y)) {
+        for (int dy = -reach; dy <= reach && !ring; ++dy) {
+          for (int dx = -reach; dx <= reach && !ring; ++dx) {
+            const int u = x + dx, v = y + dy;
+            ring = u >= 0 && v >= 0 && u < size && v < size && chart(u, v);
+          }
         }
       }
-      if (near_chart) t[2] = 255;
+      if (ring && run_start < 0) run_start = x;
+      if (!ring && run_start >= 0) {
+        spans.push_back({y, run_start, x - 1});
+        run_start = -1;
+      }
     }
   }
-  stretch_map_.uploadRgba8(texels);
+  cull_pass_->setDilationRing(spans, size);
 }
 
 Renderer::~Renderer() = default;
@@ -383,11 +390,10 @@ FrameStats Renderer::renderFrame(const std::string& dump_dir) {
         break;
       case PassKind::kCull:
         if (clear_mask_only) {
-          cull_pass_->run(light_map_[0], {}, nullptr, camera_position_head_, settings_.cull_margin);
+          cull_pass_->run(light_map_[0], {}, false, camera_position_head_, settings_.cull_margin);
         } else {
-          cull_pass_->run(light_map_[0], skin_draws_,
-                          stretch_map_ ? &stretch_map_.texture() : nullptr, camera_position_head_,
-                          settings_.cull_margin);
+          cull_pass_->run(light_map_[0], skin_draws_, static_cast<bool>(stretch_map_),
+                          camera_position_head_, settings_.cull_margin);
         }
         break;
       case PassKind::kIrradiance:
