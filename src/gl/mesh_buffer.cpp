@@ -59,4 +59,32 @@ void MeshBuffer::draw() const {
   glBindVertexArray(0);
 }
 
+void MeshBuffer::draw(const TriangleSubset* subset) const {
+  if (!subset) {
+    draw();
+    return;
+  }
+  if (subset->indexCount() == 0) return;
+  glBindVertexArray(vertex_array_.get());
+  // The element binding is vertex-array state: borrow it for this draw, then put it back.
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, subset->buffer());
+  glDrawElements(GL_TRIANGLES, subset->indexCount(), GL_UNSIGNED_INT, nullptr);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, indices_.get());
+  glBindVertexArray(0);
+}
+
+void TriangleSubset::upload(const std::vector<std::uint32_t>& indices) {
+  if (!buffer_) buffer_ = genBuffer();
+  // Filled through the copy-write target: the element binding is vertex-array state, which
+  // a core profile has none of outside a vertex array.
+  glBindBuffer(GL_COPY_WRITE_BUFFER, buffer_.get());
+  // Orphan and refill: the driver need not wait for last frame's draws to finish reading.
+  glBufferData(GL_COPY_WRITE_BUFFER,
+               static_cast<GLsizeiptr>(indices.size() * sizeof(std::uint32_t)), indices.data(),
+               GL_STREAM_DRAW);
+  glBindBuffer(GL_COPY_WRITE_BUFFER, 0);
+  checkGl("glBufferData(facing triangles, " + std::to_string(indices.size() / 3) + ")");
+  index_count_ = static_cast<GLsizei>(indices.size());
+}
+
 }  // namespace skin

@@ -15,11 +15,26 @@ inline constexpr GLuint kUv0 = 3;
 inline constexpr GLuint kLightMapUv = 4;
 }  // namespace attribute
 
+// Some of a mesh's triangles, as an index buffer of their own, refilled as often as the
+// subset changes (per frame: the triangles that can face the camera).
+class TriangleSubset {
+ public:
+  void upload(const std::vector<std::uint32_t>& indices);
+  GLuint buffer() const { return buffer_.get(); }
+  GLsizei indexCount() const { return index_count_; }
+
+ private:
+  BufferName buffer_;
+  GLsizei index_count_ = 0;
+};
+
 class MeshBuffer {
  public:
   MeshBuffer() = default;
   explicit MeshBuffer(const Mesh& mesh);
   void draw() const;
+  // Only the triangles of `subset` (indices into this mesh's vertices); all when null.
+  void draw(const TriangleSubset* subset) const;
   std::size_t bytes() const { return bytes_; }
 
  private:

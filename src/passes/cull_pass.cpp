@@ -61,7 +61,7 @@ void CullPass::run(const RenderTarget& target, const std::vector<MeshDraw>& skin
   for (const MeshDraw& draw : skin) {
     program_.set("u_object_to_head", draw.object_to_head);
     program_.set("u_normal_matrix", draw.normal_matrix);
-    draw.mesh->draw();
+    draw.mesh->draw(draw.facing_triangles);
   }
   glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
   checkGl("cull pass");

@@ -27,7 +27,7 @@ void IrradiancePass::run(const RenderTarget& light_map, const std::vector<MeshDr
   program_.set("u_encode_scale", encode_scale);
   for (const MeshDraw& draw : skin) {
     setMeshUniforms(program_, draw);
-    draw.mesh->draw();
+    draw.mesh->draw(cull_mask ? draw.facing_triangles : nullptr);
   }
   useCullMask(false);
   checkGl("irradiance pass");

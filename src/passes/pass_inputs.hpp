@@ -53,6 +53,9 @@ struct MeshDraw {
   MaterialTextures material;
   MeshRole role = MeshRole::kSkin;
   bool use_light_map = false;  // final pass: diffuse from the light map, else direct Lambert
+  // Culled texture-space passes: only these triangles can hold texels the mask keeps (null:
+  // all of the mesh).
+  const TriangleSubset* facing_triangles = nullptr;
 };
 
 struct Lighting {

@@ -296,7 +296,9 @@ void Renderer::prepareDraws() {
   all_draws_.clear();
   skin_draws_.clear();
   hair_draws_.clear();
-  for (const auto& object : objects_) {
+  skin_objects_.clear();
+  for (std::size_t index = 0; index < objects_.size(); ++index) {
+    const auto& object = objects_[index];
     MeshDraw draw;
     draw.mesh = &object->mesh;
     const glm::dmat4 object_to_head = world_to_head * object->model;
@@ -313,7 +315,10 @@ void Renderer::prepareDraws() {
     draw.role = object->role;
     draw.use_light_map = object->role == MeshRole::kSkin && plan_.light_map_size > 0;
     all_draws_.push_back(draw);
-    if (object->role == MeshRole::kSkin) skin_draws_.push_back(draw);
+    if (object->role == MeshRole::kSkin) {
+      skin_draws_.push_back(draw);
+      skin_objects_.push_back(index);
+    }
     if (object->role == MeshRole::kHair) hair_draws_.push_back(draw);
   }
 }
@@ -339,6 +344,39 @@ FrameView Renderer::viewForThisFrame(double* equivalent_distance) {
   view.light_map_valid = light_map_valid_ && light_map_complete_;
   view.refresh_forced = refresh_forced_;
   return view;
+}
+
+void Renderer::updateFacingTriangles() {
+  // Vertex facing with slack past the per-texel margin: a texel's normal and view vector are
+  // interpolations of its triangle's, so a triangle whose three vertices all face away by
+  // more than margin + slack holds no texel the cull mask keeps.
+  constexpr float kSlack = 0.1f;
+  const float keep_above = -settings_.cull_margin - kSlack;
+  facing_triangles_.resize(skin_draws_.size());
+  std::vector<std::uint32_t> indices;
+  std::vector<char> facing;
+  for (std::size_t d = 0; d < skin_draws_.size(); ++d) {
+    MeshDraw& draw = skin_draws_[d];
+    const Mesh& mesh = scene_.objects[skin_objects_[d]].mesh;
+    const std::size_t n = mesh.positions.size();
+    facing.assign(n, 1);
+    for (std::size_t v = 0; v < n; ++v) {
+      // Missing normals are (0, 0, 1), as MeshBuffer uploads them.
+      const glm::vec3 normal = v < mesh.normals.size() ? mesh.normals[v] : glm::vec3(0, 0, 1);
+      const glm::vec3 nn = glm::normalize(draw.normal_matrix * normal);
+      const glm::vec3 p = glm::vec3(draw.object_to_head * glm::vec4(mesh.positions[v], 1.0f));
+      const float cosine = glm::dot(nn, glm::normalize(camera_position_head_ - p));
+      facing[v] = !(cosine <= keep_above);  // NaN stays in: the texels decide
+    }
+    indices.clear();
+    for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
+      const std::uint32_t a = mesh.indices[t], b = mesh.indices[t + 1], c = mesh.indices[t + 2];
+      if (a >= n || b >= n || c >= n) continue;  // never index past the mesh
+      if (facing[a] || facing[b] || facing[c]) indices.insert(indices.end(), {a, b, c});
+    }
+    facing_triangles_[d].upload(indices);
+    draw.facing_triangles = &facing_triangles_[d];
+  }
 }
 
 double Renderer::estimateTexelFraction() const {
@@ -375,6 +413,7 @@ FrameStats Renderer::renderFrame(const std::string& dump_dir) {
   } else {
     stats.texel_fraction = cull ? estimateTexelFraction() : 1.0;
   }
+  if (cull) updateFacingTriangles();
 
   int current = final_light_map_;
   bool current_is_sum = final_is_stage_sum_;

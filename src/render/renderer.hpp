@@ -90,6 +90,9 @@ class Renderer {
   FrameView viewForThisFrame(double* equivalent_distance);
   double estimateTexelFraction() const;
   void markDilationRing();
+  // Per skin draw, the triangles with a vertex that can face the camera: the culled passes
+  // rasterize only those (the cull mask still decides per texel).
+  void updateFacingTriangles();
   void dumpStage(const std::string& dir, const std::string& name, const RenderTarget& target,
                  bool light_map) const;
 
@@ -111,6 +114,8 @@ class Renderer {
   std::vector<std::unique_ptr<GpuObject>> objects_;
   std::vector<MeshDraw> all_draws_;
   std::vector<MeshDraw> skin_draws_;
+  std::vector<std::size_t> skin_objects_;         // scene object of each skin draw
+  std::vector<TriangleSubset> facing_triangles_;  // per skin draw, refilled on culled frames
   std::vector<MeshDraw> hair_draws_;
   Lighting lighting_;
   glm::vec3 camera_position_head_{0.0f};
