@@ -74,9 +74,8 @@ vec3 unpremultiplied(vec4 v) {
   return v.a > 0.0 ? v.rgb / v.a : vec3(0.0);
 }
 
-vec4 blurred(ivec2 texel, vec4 centre) {
+vec4 blurred(ivec2 texel, vec4 centre, vec4 stretch) {
   if (centre.a < 0.5) return u_dilate ? dilated(texel) : centre;
-  vec4 stretch = texelFetch(u_stretch, texel, 0);
   if (stretch.a < 0.5) {
     // A texel dilated by an earlier pass: outside every chart, it has no skin scale. It only
     // serves bilinear lookups at seams, so it keeps its value.
@@ -102,7 +101,8 @@ vec4 blurred(ivec2 texel, vec4 centre) {
 void main() {
   ivec2 texel = ivec2(gl_FragCoord.xy);
   vec4 centre = texelFetch(u_source, texel, 0);
-  vec4 stage = blurred(texel, centre);
+  vec4 stretch = texelFetch(u_stretch, texel, 0);
+  vec4 stage = blurred(texel, centre, stretch);
   o_light = storable(stage);
   if (!u_write_sum) {
     o_sum = vec4(0.0);
@@ -110,7 +110,7 @@ void main() {
   }
   // Texels the blur leaves alone (gutters, dilated texels) have the same value in every
   // stage, and the weights sum to 1: their sum is that value, exactly.
-  bool blurred_here = centre.a >= 0.5 && texelFetch(u_stretch, texel, 0).a >= 0.5;
+  bool blurred_here = centre.a >= 0.5 && stretch.a >= 0.5;
   if (!blurred_here) {
     o_sum = u_first_stage ? o_light : texelFetch(u_sum_source, texel, 0);
     return;
