@@ -644,10 +644,8 @@ TEST_F(KioskTest, SighupToAFasterTargetFpsPacesTheFollowingFrames) {
   o.pace = true;
   o.frames = 8;
   KioskSignalHandlers handlers;
-  KioskHooks hooks;
-  hooks.log = [](const std::string&) {};
-  hooks.stop = &kioskSignals().stop;
-  hooks.reload = &kioskSignals().reload;
+  SignalledRun run;
+  KioskHooks& hooks = run.hooks;
   hooks.before_frame = [&](std::int64_t f) {
     if (f == 0) {
       writeBoard(switchlessBoard("low", 240));
@@ -675,10 +673,8 @@ TEST_F(KioskTest, SighupToANewTargetFpsKeepsTheFrameClockContinuous) {
   o.frames = 20;
   o.orbit_speed_deg_s = 30.0;  // 1 degree a frame at 30 fps, 0.5 at 60
   KioskSignalHandlers handlers;
-  KioskHooks hooks;
-  hooks.log = [](const std::string&) {};
-  hooks.stop = &kioskSignals().stop;
-  hooks.reload = &kioskSignals().reload;
+  SignalledRun run;
+  KioskHooks& hooks = run.hooks;
   hooks.before_frame = [&](std::int64_t f) {
     if (f == 10) {
       writeBoard(switchlessBoard("low", 60));

@@ -290,11 +290,7 @@ int benchCommand(const BenchCommandOptions& options) {
   const GlCapabilities caps = detectCapabilities(*context);
   std::cerr << "skinrender: platform " << context->platformName() << " (" << context->detail()
             << "), GL_RENDERER " << caps.renderer << ", " << caps.version << "\n";
-  GpuLimits limits;
-  limits.max_texture_size = caps.max_texture_size;
-  limits.float_render_targets = caps.half_float_render_targets;
-  limits.renderer = caps.renderer;
-  for (const auto& w : fitBoardToLimits(&board, limits)) {
+  for (const auto& w : fitBoardToLimits(&board, gpuLimitsOf(caps))) {
     std::cerr << "skinrender: warning: " << w << "\n";
   }
   // Fail on unwritable outputs now, not after the sweep.

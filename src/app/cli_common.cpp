@@ -47,6 +47,14 @@ void addPlatformOption(CLI::App& command, PlatformChoice* platform) {
       ->default_str("auto");
 }
 
+GpuLimits gpuLimitsOf(const GlCapabilities& caps) {
+  GpuLimits limits;
+  limits.max_texture_size = caps.max_texture_size;
+  limits.float_render_targets = caps.half_float_render_targets;
+  limits.renderer = caps.renderer;
+  return limits;
+}
+
 Scene loadSceneOrDefault(const std::string& path, const std::string& sidecar) {
   if (path.empty()) return makeDefaultHeadScene();
   LoadOptions load_options;

@@ -12,6 +12,7 @@
 #include <sstream>
 #include <thread>
 
+#include "cli_common.hpp"
 #include "config/board_catalog.hpp"
 #include "config/board_config.hpp"
 #include "gl/capabilities.hpp"
@@ -191,11 +192,7 @@ class KioskLoop {
   // The board, lowered to what this context can run.
   std::vector<std::string> fitBoard() {
     fitted_ = board_;
-    GpuLimits limits;
-    limits.max_texture_size = gpu_.caps.max_texture_size;
-    limits.float_render_targets = gpu_.caps.half_float_render_targets;
-    limits.renderer = gpu_.caps.renderer;
-    return fitBoardToLimits(&fitted_, limits);
+    return fitBoardToLimits(&fitted_, gpuLimitsOf(gpu_.caps));
   }
 
   void buildRenderer() {

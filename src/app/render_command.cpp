@@ -232,11 +232,7 @@ int renderCommand(const RenderOptions& options) {
   std::cerr << "skinrender: platform " << context->platformName() << " (" << context->detail()
             << "), GL_RENDERER " << caps.renderer << ", " << caps.version << "\n";
 
-  GpuLimits limits;
-  limits.max_texture_size = caps.max_texture_size;
-  limits.float_render_targets = caps.half_float_render_targets;
-  limits.renderer = caps.renderer;
-  for (const auto& w : fitBoardToLimits(&board, limits)) {
+  for (const auto& w : fitBoardToLimits(&board, gpuLimitsOf(caps))) {
     std::cerr << "skinrender: warning: " << w << "\n";
   }
 

@@ -363,6 +363,18 @@ ReferenceImage renderReference(const Scene& scene, const ReferenceOptions& optio
   image.srgb_rgba.resize(4 * pixels);
   image.mask.assign(pixels, 0);
   const double exposure = options.exposure;
+  // Σ over lights of the final pass's specular lobe, each light dimmed by its visibility.
+  const auto specularOfAllLights = [&](const glm::dvec3& n, const glm::dvec3& v, double roughness,
+                                       double rho_s, const SurfaceIrradiance& e) {
+    glm::dvec3 specular(0.0);
+    const auto& lights = traced.lights();
+    for (std::size_t l = 0; l < lights.size(); ++l) {
+      specular +=
+          lights[l].radiance *
+          (rs::kelemenSzirmayKalos(n, lights[l].direction, v, roughness, rho_s) * e.visibility[l]);
+    }
+    return specular;
+  };
   parallelFor(pixels, threads, 64, [&](std::size_t i) {
     glm::dvec3 color(options.background);
     bool tone_mapped = false;
@@ -398,14 +410,7 @@ ReferenceImage renderReference(const Scene& scene, const ReferenceOptions& optio
       const glm::dvec3 diffused =
           s.skin ? diffusion.diffusedIrradiance((hit.position - origin_m) * 1e3, e.irradiance)
                  : e.irradiance;
-      glm::dvec3 specular(0.0);
-      const auto& lights = traced.lights();
-      for (std::size_t l = 0; l < lights.size(); ++l) {
-        specular += lights[l].radiance *
-                    (rs::kelemenSzirmayKalos(n, lights[l].direction, v, s.roughness, rho_s) *
-                     e.visibility[l]);
-      }
-      color = (albedo * diffused + specular) * exposure;
+      color = (albedo * diffused + specularOfAllLights(n, v, s.roughness, rho_s, e)) * exposure;
       tone_mapped = true;
       if (s.skin) image.mask[i] = 255;
     }
@@ -428,13 +433,8 @@ ReferenceImage renderReference(const Scene& scene, const ReferenceOptions& optio
       const glm::dvec3 v = glm::normalize(eye - it->hit.position);
       if (glm::dot(n, v) < 0.0) n = -n;  // cards are seen from both sides
       const SurfaceIrradiance e = traced.irradiance(it->hit, n);
-      glm::dvec3 hair = glm::dvec3(it->color) * e.irradiance;
-      const auto& lights = traced.lights();
-      for (std::size_t l = 0; l < lights.size(); ++l) {
-        hair += lights[l].radiance * (rs::kelemenSzirmayKalos(n, lights[l].direction, v,
-                                                              s.roughness, s.specular_intensity) *
-                                      e.visibility[l]);
-      }
+      const glm::dvec3 hair = glm::dvec3(it->color) * e.irradiance +
+                              specularOfAllLights(n, v, s.roughness, s.specular_intensity, e);
       const double alpha = std::clamp(it->color.a, 0.0, 1.0);
       for (int c = 0; c < 3; ++c) {
         const double encoded = rs::srgbEncode(rs::toneMap(hair[c] * exposure));

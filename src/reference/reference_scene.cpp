@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "reference/reference_shading.hpp"
+
 namespace skin {
 namespace {
 
@@ -140,7 +142,7 @@ glm::dvec4 ReferenceScene::baseColor(const SurfaceHit& hit) const {
       glm::dvec4 t;
       for (int k = 0; k < 3; ++k) {
         const double v = image.at(tx, ty, image.channels >= 3 ? k : 0) / 255.0;
-        t[k] = v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4);
+        t[k] = reference_shading::srgbDecode(v);
       }
       t.a = image.channels == 4 || image.channels == 2
                 ? image.at(tx, ty, image.channels - 1) / 255.0

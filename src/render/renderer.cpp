@@ -353,8 +353,8 @@ void Renderer::updateFacingTriangles() {
   constexpr float kSlack = 0.1f;
   const float keep_above = -settings_.cull_margin - kSlack;
   facing_triangles_.resize(skin_draws_.size());
-  std::vector<std::uint32_t> indices;
-  std::vector<char> facing;
+  std::vector<std::uint32_t>& indices = facing_scratch_indices_;
+  std::vector<char>& facing = facing_scratch_vertices_;
   for (std::size_t d = 0; d < skin_draws_.size(); ++d) {
     MeshDraw& draw = skin_draws_[d];
     const Mesh& mesh = scene_.objects[skin_objects_[d]].mesh;

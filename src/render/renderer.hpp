@@ -114,8 +114,10 @@ class Renderer {
   std::vector<std::unique_ptr<GpuObject>> objects_;
   std::vector<MeshDraw> all_draws_;
   std::vector<MeshDraw> skin_draws_;
-  std::vector<std::size_t> skin_objects_;         // scene object of each skin draw
-  std::vector<TriangleSubset> facing_triangles_;  // per skin draw, refilled on culled frames
+  std::vector<std::size_t> skin_objects_;              // scene object of each skin draw
+  std::vector<TriangleSubset> facing_triangles_;       // per skin draw, refilled on culled frames
+  std::vector<std::uint32_t> facing_scratch_indices_;  // kept: no allocation per frame
+  std::vector<char> facing_scratch_vertices_;
   std::vector<MeshDraw> hair_draws_;
   Lighting lighting_;
   glm::vec3 camera_position_head_{0.0f};
