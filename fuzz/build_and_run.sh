@@ -18,13 +18,16 @@ CXX=${CXX:-clang++}
 mkdir -p "$WORK/obj" "$WORK/corpus" "$WORK/seeds" "$WORK/artifacts"
 
 FLAGS="-std=c++17 -g -O1 -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=undefined -I$ROOT/src $(pkg-config --cflags stb)"
-SRCS="gltf_loader mesh_tools gltf_writer default_head"
+# Every source of the scene library, as CMake's GLOB_RECURSE collects them (the loader is split
+# over src/scene/gltf/).
+SRCS=$(cd "$ROOT/src" && find scene -name '*.cpp' | sort)
 
-for s in $SRCS; do
-  $CXX $FLAGS -fsanitize=fuzzer-no-link -c "$ROOT/src/scene/$s.cpp" -o "$WORK/obj/$s.o"
-done
 OBJS=""
-for s in $SRCS; do OBJS="$OBJS $WORK/obj/$s.o"; done
+for s in $SRCS; do
+  obj="$WORK/obj/$(echo "$s" | tr / _ | sed 's/\.cpp$/.o/')"
+  $CXX $FLAGS -fsanitize=fuzzer-no-link -c "$ROOT/src/$s" -o "$obj"
+  OBJS="$OBJS $obj"
+done
 
 $CXX $FLAGS -fsanitize=fuzzer "$ROOT/fuzz/fuzz_gltf_loader.cpp" $OBJS -ltinygltf \
   -o "$WORK/fuzz_gltf_loader"

@@ -2,14 +2,14 @@
 
 #include <algorithm>
 #include <cerrno>
-#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <regex>
-#include <set>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
+
+#include "config/json_schema_reader.hpp"
 
 namespace skin {
 
@@ -45,9 +45,6 @@ std::string GpioLineRef::describe() const {
 
 namespace {
 
-// ordered_json keeps the file's key order, so presets list in the order the author wrote them.
-using Json = nlohmann::ordered_json;
-
 // Ranges of the schema, shared by the checks and the messages (board_configs/README.md lists
 // the same numbers).
 constexpr int kMinMapSize = 64;
@@ -64,247 +61,10 @@ constexpr int kMaxDebounceMs = 1000;
 constexpr int kMaxLineOffset = 65535;
 constexpr int kMaxSwitchLines = 2;
 
-std::string joinPath(const std::string& path, const std::string& key) {
-  return path.empty() ? key : path + "." + key;
-}
-
-std::string join(const std::vector<std::string>& items, const char* sep = ", ") {
-  std::string out;
-  for (const std::string& item : items) {
-    if (!out.empty()) out += sep;
-    out += item;
-  }
-  return out;
-}
-
-std::string formatNumber(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
-}
-
-// A value as it appears in the file, shortened so the error stays one line.
-std::string shown(const Json& j) {
-  std::string text = j.dump();
-  if (text.size() > 40) text = text.substr(0, 37) + "...";
-  return text;
-}
-
-bool isPowerOfTwo(int v) {
-  return v > 0 && (v & (v - 1)) == 0;
-}
-
 int floorPowerOfTwo(int v) {
   int p = 1;
   while (p <= v / 2) p *= 2;
   return p;
-}
-
-// Walks one document; every failure is a ConfigError "<source>: <key path>: <what>".
-class SchemaReader {
- public:
-  explicit SchemaReader(std::string source) : source_(std::move(source)) {}
-
-  [[noreturn]] void fail(const std::string& path, const std::string& what) const {
-    throw ConfigError(source_ + ": " + (path.empty() ? "" : path + ": ") + what);
-  }
-
-  void requireObject(const Json& j, const std::string& path) const {
-    if (!j.is_object()) fail(path, "expected an object, got " + typeOf(j));
-  }
-
-  // Rejects keys outside `allowed`, naming the ones that are.
-  void checkKeys(const Json& obj, const std::string& path,
-                 const std::vector<std::string>& allowed) const {
-    for (const auto& item : obj.items()) {
-      if (std::find(allowed.begin(), allowed.end(), item.key()) == allowed.end()) {
-        fail(joinPath(path, item.key()), "unknown key (allowed here: " + join(allowed) + ")");
-      }
-    }
-  }
-
-  const Json& require(const Json& obj, const std::string& path, const std::string& key,
-                      const std::string& expected) const {
-    auto it = obj.find(key);
-    if (it == obj.end()) fail(joinPath(path, key), "missing required key (" + expected + ")");
-    return *it;
-  }
-
-  int getInt(const Json& obj, const std::string& path, const std::string& key, int lo,
-             int hi) const {
-    const std::string expected = "an integer in " + range(lo, hi);
-    return checkInt(require(obj, path, key, expected), joinPath(path, key), lo, hi);
-  }
-
-  int getIntOr(const Json& obj, const std::string& path, const std::string& key, int lo, int hi,
-               int fallback) const {
-    auto it = obj.find(key);
-    return it == obj.end() ? fallback : checkInt(*it, joinPath(path, key), lo, hi);
-  }
-
-  int checkInt(const Json& j, const std::string& path, int lo, int hi) const {
-    if (!j.is_number_integer())
-      fail(path, "expected an integer in " + range(lo, hi) + ", got " + typeOf(j) + " " + shown(j));
-    const long long v = j.get<long long>();
-    if (v < lo || v > hi) fail(path, shown(j) + " is out of range " + range(lo, hi));
-    return static_cast<int>(v);
-  }
-
-  // Texture sizes: a power of two so mip chains and the blur's texel steps stay exact.
-  int getPowerOfTwo(const Json& obj, const std::string& path, const std::string& key, int lo,
-                    int hi) const {
-    const std::string expected = "a power of two in " + range(lo, hi);
-    const Json& j = require(obj, path, key, expected);
-    const int v = checkInt(j, joinPath(path, key), lo, hi);
-    if (!isPowerOfTwo(v)) fail(joinPath(path, key), shown(j) + " is not " + expected);
-    return v;
-  }
-
-  float getNumber(const Json& obj, const std::string& path, const std::string& key, double lo,
-                  double hi) const {
-    const std::string r = "[" + formatNumber(lo) + ", " + formatNumber(hi) + "]";
-    const Json& j = require(obj, path, key, "a number in " + r);
-    if (!j.is_number()) {
-      fail(joinPath(path, key),
-           "expected a number in " + r + ", got " + typeOf(j) + " " + shown(j));
-    }
-    const double v = j.get<double>();
-    if (!(v >= lo && v <= hi)) fail(joinPath(path, key), shown(j) + " is out of range " + r);
-    return static_cast<float>(v);
-  }
-
-  bool getBool(const Json& obj, const std::string& path, const std::string& key) const {
-    return checkBool(require(obj, path, key, "true or false"), joinPath(path, key));
-  }
-
-  bool getBoolOr(const Json& obj, const std::string& path, const std::string& key,
-                 bool fallback) const {
-    auto it = obj.find(key);
-    return it == obj.end() ? fallback : checkBool(*it, joinPath(path, key));
-  }
-
-  bool checkBool(const Json& j, const std::string& path) const {
-    if (!j.is_boolean()) fail(path, "expected true or false, got " + typeOf(j) + " " + shown(j));
-    return j.get<bool>();
-  }
-
-  std::string getString(const Json& obj, const std::string& path, const std::string& key) const {
-    return checkString(require(obj, path, key, "a string"), joinPath(path, key));
-  }
-
-  std::string getStringOr(const Json& obj, const std::string& path, const std::string& key,
-                          const std::string& fallback) const {
-    auto it = obj.find(key);
-    return it == obj.end() ? fallback : checkString(*it, joinPath(path, key));
-  }
-
-  std::string checkString(const Json& j, const std::string& path) const {
-    if (!j.is_string()) fail(path, "expected a string, got " + typeOf(j) + " " + shown(j));
-    return j.get<std::string>();
-  }
-
-  // A string from a closed set; returns its index in `choices`.
-  size_t getChoice(const Json& obj, const std::string& path, const std::string& key,
-                   const std::vector<std::string>& choices, const std::string* fallback) const {
-    const std::string expected = "one of " + join(choices);
-    auto it = obj.find(key);
-    std::string text;
-    if (it == obj.end()) {
-      if (fallback == nullptr) fail(joinPath(path, key), "missing required key (" + expected + ")");
-      text = *fallback;
-    } else {
-      text = checkString(*it, joinPath(path, key));
-    }
-    auto found = std::find(choices.begin(), choices.end(), text);
-    if (found == choices.end())
-      fail(joinPath(path, key), shown(Json(text)) + " is not " + expected);
-    return static_cast<size_t>(found - choices.begin());
-  }
-
-  std::vector<std::string> getStringList(const Json& obj, const std::string& path,
-                                         const std::string& key, bool required) const {
-    auto it = obj.find(key);
-    if (it == obj.end()) {
-      if (required) fail(joinPath(path, key), "missing required key (an array of strings)");
-      return {};
-    }
-    if (!it->is_array()) {
-      fail(joinPath(path, key), "expected an array of strings, got " + typeOf(*it));
-    }
-    std::vector<std::string> out;
-    for (size_t i = 0; i < it->size(); ++i) {
-      out.push_back(checkString((*it)[i], joinPath(path, key) + "[" + std::to_string(i) + "]"));
-    }
-    return out;
-  }
-
-  static std::string range(long long lo, long long hi) {
-    return "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
-  }
-
-  static std::string typeOf(const Json& j) {
-    if (j.is_number_float()) return "a fractional number";
-    if (j.is_number()) return "a number";
-    if (j.is_string()) return "a string";
-    if (j.is_boolean()) return "a boolean";
-    if (j.is_null()) return "null";
-    if (j.is_array()) return "an array";
-    return "an object";
-  }
-
- private:
-  std::string source_;
-};
-
-// nlohmann keeps the last of two equal keys silently; a board file with a key written twice is
-// almost always an edit gone wrong, so it is rejected while parsing.
-Json parseRejectingDuplicates(const std::string& text, const SchemaReader& reader) {
-  struct Level {
-    bool is_object;
-    std::string path;
-    std::set<std::string> keys;
-    std::string last_key;
-  };
-  std::vector<Level> stack;
-  auto childPath = [&stack]() -> std::string {
-    if (stack.empty()) return "";
-    const Level& parent = stack.back();
-    return parent.is_object ? joinPath(parent.path, parent.last_key) : parent.path + "[]";
-  };
-  Json::parser_callback_t callback = [&](int, Json::parse_event_t event, Json& parsed) {
-    switch (event) {
-      case Json::parse_event_t::object_start:
-        stack.push_back({true, childPath(), {}, {}});
-        break;
-      case Json::parse_event_t::array_start:
-        stack.push_back({false, childPath(), {}, {}});
-        break;
-      case Json::parse_event_t::object_end:
-      case Json::parse_event_t::array_end:
-        if (!stack.empty()) stack.pop_back();
-        break;
-      case Json::parse_event_t::key: {
-        Level& level = stack.back();
-        level.last_key = parsed.get<std::string>();
-        if (!level.keys.insert(level.last_key).second) {
-          reader.fail(joinPath(level.path, level.last_key), "key appears twice in one object");
-        }
-        break;
-      }
-      case Json::parse_event_t::value:
-        break;
-    }
-    return true;
-  };
-  try {
-    return Json::parse(text, callback);
-  } catch (const Json::parse_error& e) {
-    // e.what() is "[json.exception.parse_error.101] parse error at line 3, column 5: ..."
-    std::string what = e.what();
-    const size_t close = what.find("] ");
-    if (close != std::string::npos) what = what.substr(close + 2);
-    reader.fail("", "invalid JSON: " + what);
-  }
 }
 
 // Does a provenance entry ("presets.*.blur_passes", "output.width") name a key in the file?
@@ -340,9 +100,9 @@ QualityPreset readPreset(const SchemaReader& r, const Json& j, const std::string
   p.name = name;
   p.light_map_size = r.getPowerOfTwo(j, path, "light_map_size", kMinMapSize, kMaxLightMapSize);
   if (p.light_map_size > max_light_map_size) {
-    r.fail(joinPath(path, "light_map_size"), std::to_string(p.light_map_size) +
-                                                 " exceeds max_light_map_size " +
-                                                 std::to_string(max_light_map_size));
+    r.fail(SchemaReader::joinPath(path, "light_map_size"), std::to_string(p.light_map_size) +
+                                                               " exceeds max_light_map_size " +
+                                                               std::to_string(max_light_map_size));
   }
   p.blur_passes = r.getInt(j, path, "blur_passes", 0, kMaxBlurPasses);
   p.poisson_taps = r.getInt(j, path, "poisson_taps", 1, kMaxPoissonTaps);
@@ -350,7 +110,7 @@ QualityPreset readPreset(const SchemaReader& r, const Json& j, const std::string
   p.hair_shadows = r.getBool(j, path, "hair_shadows");
   p.dilation = r.getBool(j, path, "dilation");
 
-  const std::string lod_path = joinPath(path, "lod");
+  const std::string lod_path = SchemaReader::joinPath(path, "lod");
   const Json& lod = r.require(j, path, "lod", "an object");
   r.requireObject(lod, lod_path);
   r.checkKeys(lod, lod_path,
@@ -374,7 +134,8 @@ GpioLineRef readLine(const SchemaReader& r, const Json& j, const std::string& pa
     line.offset = static_cast<unsigned>(r.checkInt(j, path, 0, kMaxLineOffset));
   } else {
     r.fail(path, "expected a line offset (integer in " + SchemaReader::range(0, kMaxLineOffset) +
-                     ") or a line name (string), got " + SchemaReader::typeOf(j) + " " + shown(j));
+                     ") or a line name (string), got " + SchemaReader::typeOf(j) + " " +
+                     SchemaReader::shown(j));
   }
   return line;
 }
@@ -388,7 +149,7 @@ QualitySwitchWiring readSwitch(const SchemaReader& r, const Json& j, const std::
   w.enabled = r.getBoolOr(j, path, "enabled", true);
   w.chip = r.getStringOr(j, path, "chip", "");
 
-  const std::string lines_path = joinPath(path, "lines");
+  const std::string lines_path = SchemaReader::joinPath(path, "lines");
   const Json& lines = r.require(j, path, "lines", "an array of 1 or 2 line offsets or names");
   if (!lines.is_array() || lines.empty() || lines.size() > kMaxSwitchLines) {
     r.fail(lines_path, "expected an array of 1 or 2 line offsets or names, got " +
@@ -398,8 +159,9 @@ QualitySwitchWiring readSwitch(const SchemaReader& r, const Json& j, const std::
   for (size_t i = 0; i < lines.size(); ++i) {
     w.lines.push_back(readLine(r, lines[i], lines_path + "[" + std::to_string(i) + "]"));
     if (!w.lines.back().by_name && w.chip.empty()) {
-      r.fail(joinPath(path, "chip"), "missing required key (a chip name, path or label: line " +
-                                         w.lines.back().describe() + " is given by offset)");
+      r.fail(SchemaReader::joinPath(path, "chip"),
+             "missing required key (a chip name, path or label: line " + w.lines.back().describe() +
+                 " is given by offset)");
     }
   }
   w.active_low = r.getBoolOr(j, path, "active_low", false);
@@ -408,7 +170,7 @@ QualitySwitchWiring readSwitch(const SchemaReader& r, const Json& j, const std::
       r.getChoice(j, path, "bias", {"as-is", "disabled", "pull-up", "pull-down"}, &kAsIs));
   w.debounce_ms = r.getIntOr(j, path, "debounce_ms", 0, kMaxDebounceMs, 20);
 
-  const std::string pos_path = joinPath(path, "positions");
+  const std::string pos_path = SchemaReader::joinPath(path, "positions");
   w.positions = r.getStringList(j, path, "positions", true);
   const size_t needed = size_t{1} << w.lines.size();
   if (w.positions.size() != needed) {
@@ -420,7 +182,8 @@ QualitySwitchWiring readSwitch(const SchemaReader& r, const Json& j, const std::
     const auto& names = board.presetNames();
     if (std::find(names.begin(), names.end(), w.positions[i]) == names.end()) {
       r.fail(pos_path + "[" + std::to_string(i) + "]",
-             shown(Json(w.positions[i])) + " names no preset (presets: " + join(names) + ")");
+             SchemaReader::shown(Json(w.positions[i])) +
+                 " names no preset (presets: " + SchemaReader::join(names) + ")");
     }
   }
   return w;
@@ -433,7 +196,7 @@ const QualityPreset& BoardConfig::preset(const std::string& preset_name) const {
     if (p.name == preset_name) return p;
   }
   throw ConfigError(source + ": board '" + name + "' has no preset '" + preset_name +
-                    "' (presets: " + join(presetNames()) + ")");
+                    "' (presets: " + SchemaReader::join(presetNames()) + ")");
 }
 
 std::vector<std::string> BoardConfig::presetNames() const {
@@ -456,7 +219,8 @@ BoardConfig parseBoardConfig(const std::string& json_text, const std::string& so
   b.name = r.getString(root, "", "name");
   static const std::regex kNamePattern("[a-z0-9][a-z0-9_-]{0,63}");
   if (!std::regex_match(b.name, kNamePattern)) {
-    r.fail("name", shown(Json(b.name)) + " is not a board name (lower-case letters, digits, - _)");
+    r.fail("name", SchemaReader::shown(Json(b.name)) +
+                       " is not a board name (lower-case letters, digits, - _)");
   }
   b.description = r.getStringOr(root, "", "description", "");
   b.egl_platform = static_cast<EglPlatformPreference>(
@@ -494,8 +258,8 @@ BoardConfig parseBoardConfig(const std::string& json_text, const std::string& so
   b.default_preset = r.getString(root, "", "default_preset");
   const auto names = b.presetNames();
   if (std::find(names.begin(), names.end(), b.default_preset) == names.end()) {
-    r.fail("default_preset",
-           shown(Json(b.default_preset)) + " names no preset (presets: " + join(names) + ")");
+    r.fail("default_preset", SchemaReader::shown(Json(b.default_preset)) +
+                                 " names no preset (presets: " + SchemaReader::join(names) + ")");
   }
 
   auto sw = root.find("quality_switch");
@@ -520,7 +284,7 @@ BoardConfig parseBoardConfig(const std::string& json_text, const std::string& so
     for (size_t i = 0; i < entries.size(); ++i) {
       if (!pathExists(root, splitPath(entries[i]), 0)) {
         r.fail(std::string("provenance.") + list + "[" + std::to_string(i) + "]",
-               shown(Json(entries[i])) + " names no key in this file");
+               SchemaReader::shown(Json(entries[i])) + " names no key in this file");
       }
     }
   }
