@@ -69,16 +69,50 @@ add_custom_command(
   COMMENT "Embedding shaders_es/ into the binary"
   VERBATIM)
 
-# --- Libraries, one per concern -------------------------------------------------------------
-file(GLOB SKIN_SCENE_SRC CONFIGURE_DEPENDS src/scene/*.cpp)
-add_library(skin_scene STATIC ${SKIN_SCENE_SRC})
-target_include_directories(skin_scene PUBLIC src)
-target_link_libraries(skin_scene PUBLIC glm::glm TinyGLTF::TinyGLTF PkgConfig::STB nlohmann_json::nlohmann_json)
-target_compile_options(skin_scene PRIVATE ${SKIN_WARNINGS})
+# --- Layers: one static library per folder ---------------------------------------------------
+# Each layer exports an include root of its own that holds only its folder (a link in the build
+# tree: include_roots/<layer>/<layer> -> the folder), and links only the layers below it. A
+# header of a layer that is not a dependency is therefore not on the include path: a wrong-way
+# include does not compile (tests/layering/ checks that it does not). Includes are written from
+# the layer root, "platform/gl_context.hpp". The order (README, Layout):
+#   base, gl -> (nothing of ours)       scene -> base          config -> scene
+#   platform -> gl                      control -> platform, config
+#   passes -> gl, scene, config         render -> passes       reference -> scene, config
+#   setup -> control, platform, config, gl, scene
+#   kiosk, bench -> setup, render (+ reference for bench)      app (skinrender) -> anything
+set(SKIN_INCLUDE_ROOTS ${CMAKE_BINARY_DIR}/include_roots)
+function(skin_layer_root target folder)
+  get_filename_component(layer ${folder} NAME)
+  set(root ${SKIN_INCLUDE_ROOTS}/${layer})
+  file(MAKE_DIRECTORY ${root})
+  file(CREATE_LINK ${CMAKE_SOURCE_DIR}/${folder} ${root}/${layer} SYMBOLIC)
+  target_include_directories(${target} PUBLIC ${root})
+endfunction()
 
-# Board configs and quality presets (JSON, nlohmann-json); no GL.
-# The shipped board_configs/*.json are embedded so `--board NAME` works from any folder.
-file(GLOB SKIN_CONFIG_SRC CONFIGURE_DEPENDS src/config/*.cpp)
+# skin_layer(TARGET FOLDER [SOURCES extra...] [DEPS targets...]): the folder's *.cpp (recursive)
+# as a static library with the folder's include root and the given dependencies.
+function(skin_layer target folder)
+  cmake_parse_arguments(L "" "" "SOURCES;DEPS" ${ARGN})
+  file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/${folder}/*.cpp)
+  add_library(${target} STATIC ${sources} ${L_SOURCES})
+  skin_layer_root(${target} ${folder})
+  target_link_libraries(${target} PUBLIC ${L_DEPS})
+  target_compile_options(${target} PRIVATE ${SKIN_WARNINGS})
+  set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endfunction()
+
+# base: image files (PNG via Debian's stb), the CPU tone map and sRGB.
+skin_layer(skin_base src/base DEPS PkgConfig::STB)
+
+# gl: RAII wrappers, capabilities, programs; the embedded shaders are its data.
+skin_layer(skin_gl src/gl SOURCES ${SKIN_SHADER_CPP} DEPS skin_glad glm::glm)
+
+# scene: meshes, the built-in head, glTF loading (tinygltf) and writing.
+skin_layer(skin_scene src/scene DEPS skin_base glm::glm TinyGLTF::TinyGLTF PkgConfig::STB
+                                     nlohmann_json::nlohmann_json)
+
+# config: board files, quality presets and RenderSettings. The shipped board_configs/*.json are
+# embedded so `--board NAME` works from any folder.
 file(GLOB SKIN_BOARD_CONFIGS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/board_configs/*.json)
 set(SKIN_BOARD_CONFIG_CPP ${CMAKE_BINARY_DIR}/generated/embedded_board_configs.cpp)
 add_custom_command(
@@ -88,20 +122,18 @@ add_custom_command(
   DEPENDS ${SKIN_BOARD_CONFIGS} ${CMAKE_SOURCE_DIR}/cmake/embed_board_configs.py
   COMMENT "Embedding board_configs/ into the binary"
   VERBATIM)
-add_library(skin_config STATIC ${SKIN_CONFIG_SRC} src/render/render_settings.cpp
-                               ${SKIN_BOARD_CONFIG_CPP})
-target_include_directories(skin_config PUBLIC src)
-target_link_libraries(skin_config PUBLIC glm::glm nlohmann_json::nlohmann_json)
-target_compile_options(skin_config PRIVATE ${SKIN_WARNINGS})
+skin_layer(skin_config src/config SOURCES ${SKIN_BOARD_CONFIG_CPP}
+           DEPS skin_scene glm::glm nlohmann_json::nlohmann_json)
 
-# Headless GL contexts: EGL (surfaceless / device / default display) and OSMesa.
+# platform: headless GL contexts (EGL surfaceless / device / default display, OSMesa), the KMS
+# output and GPIO line reading (platform/gpio). It knows nothing of boards or presets.
 set(SKIN_PLATFORM_SRC platform/gl_context.cpp platform/egl_context.cpp)
 if(OSMESA_FOUND)
   list(APPEND SKIN_PLATFORM_SRC platform/osmesa_context.cpp)
 endif()
 add_library(skin_platform STATIC ${SKIN_PLATFORM_SRC})
-target_include_directories(skin_platform PUBLIC platform src)
-target_link_libraries(skin_platform PUBLIC skin_glad PkgConfig::EGL ${CMAKE_DL_LIBS})
+skin_layer_root(skin_platform platform)
+target_link_libraries(skin_platform PUBLIC skin_gl skin_glad PkgConfig::EGL ${CMAKE_DL_LIBS})
 if(OSMESA_FOUND)
   target_link_libraries(skin_platform PUBLIC PkgConfig::OSMESA)
   target_compile_definitions(skin_platform PUBLIC SKIN_HAVE_OSMESA=1)
@@ -120,31 +152,36 @@ else()
 endif()
 target_compile_options(skin_kms PRIVATE ${SKIN_WARNINGS})
 
-# GL wrappers, passes, the frame plan and the renderer that runs it.
-file(GLOB SKIN_RENDER_SRC CONFIGURE_DEPENDS src/gl/*.cpp src/passes/*.cpp src/render/*.cpp)
-list(REMOVE_ITEM SKIN_RENDER_SRC ${CMAKE_SOURCE_DIR}/src/render/render_settings.cpp)
-add_library(skin_render STATIC ${SKIN_RENDER_SRC} ${SKIN_SHADER_CPP})
-target_include_directories(skin_render PUBLIC src)
-target_link_libraries(skin_render PUBLIC skin_scene skin_config skin_platform skin_glad glm::glm
-                                         PkgConfig::STB Threads::Threads)
-target_compile_options(skin_render PRIVATE ${SKIN_WARNINGS})
+# GPIO line reading: the interface (skin_gpio_lines, no libgpiod) and the system's source
+# (skin_gpio_system: libgpiod 1.6, or a stub saying the build has none).
+add_subdirectory(platform/gpio)
 
-# The GPIO quality switch (libgpiod 1.6 backend, or a stub saying it was built without) and the
-# CPU reference renderer live in their own folders.
-if(EXISTS ${CMAKE_SOURCE_DIR}/platform/gpio/CMakeLists.txt)
-  add_subdirectory(platform/gpio)
-endif()
-if(EXISTS ${CMAKE_SOURCE_DIR}/src/reference/CMakeLists.txt)
-  add_subdirectory(src/reference)
-endif()
+# control: the quality switch (wiring -> line request, debounce, preset selection, faults).
+skin_layer(skin_control src/control DEPS skin_config skin_gpio_lines)
+
+# passes: one file per pass, shaders beside them by name in shaders_es/.
+skin_layer(skin_passes src/passes DEPS skin_gl skin_scene skin_config glm::glm)
+
+# render: the frame plan and the renderer that runs it.
+skin_layer(skin_render src/render DEPS skin_passes Threads::Threads)
+
+# reference: the CPU ground-truth renderer and the image metrics; no GL.
+skin_layer(skin_reference src/reference DEPS skin_scene skin_config glm::glm Threads::Threads)
+
+# setup: from board + preset + switch + options + live GPU limits to what the renderer gets.
+skin_layer(skin_setup src/setup DEPS skin_control skin_gpio_system skin_platform skin_config
+                                     skin_gl skin_scene)
+
+# kiosk: the long-running display loop; bench: the speed/accuracy sweep and its plots.
+skin_layer(skin_kiosk src/kiosk DEPS skin_setup skin_render skin_kms nlohmann_json::nlohmann_json)
+skin_layer(skin_bench src/bench DEPS skin_setup skin_render skin_reference)
 
 # --- The command-line tool ------------------------------------------------------------------
 file(GLOB SKIN_APP_SRC CONFIGURE_DEPENDS src/app/*.cpp)
 add_executable(skinrender ${SKIN_APP_SRC})
-target_link_libraries(skinrender PRIVATE skin_render CLI11::CLI11 skin_gpio skin_kms)
-if(TARGET skin_reference)
-  target_link_libraries(skinrender PRIVATE skin_reference)
-endif()
+skin_layer_root(skinrender src/app)
+target_link_libraries(skinrender PRIVATE skin_kiosk skin_bench skin_setup skin_render
+                                         skin_reference CLI11::CLI11)
 target_compile_options(skinrender PRIVATE ${SKIN_WARNINGS})
 
 if(SKIN_BUILD_TESTS)

@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "egl_errors.hpp"
-#include "gl_context.hpp"
+#include "platform/egl_errors.hpp"
+#include "platform/gl_context.hpp"
 
 namespace skin {
 namespace {

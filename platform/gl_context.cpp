@@ -1,4 +1,4 @@
-#include "gl_context.hpp"
+#include "platform/gl_context.hpp"
 
 #include <glad/gles2.h>
 

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "gl/capabilities.hpp"
+
 namespace skin {
 
 // A context could not be created, or the GL entry points could not be loaded.
@@ -35,6 +37,11 @@ class GlContext {
  protected:
   GlContext() = default;
 };
+
+// The capabilities of `context`, which must be current.
+inline GlCapabilities detectCapabilities(const GlContext& context) {
+  return detectCapabilities([&context](const char* name) { return context.procAddress(name); });
+}
 
 // Creates a context, makes it current and loads the GL entry points through glad. `attempts`
 // receives one line per fallback step tried (also on success), so a user can see what

@@ -2,7 +2,7 @@
 // open /dev/dri/cardN, pick a connector and mode, find a CRTC, make a GBM surface the EGL window,
 // and show each swapped front buffer with drmModeSetCrtc (first frame) / drmModePageFlip (then),
 // waiting for the flip event so the frame rate follows vsync.
-#include "kms_output.hpp"
+#include "platform/kms_output.hpp"
 
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
@@ -20,7 +20,7 @@
 #include <cstring>
 #include <string>
 
-#include "egl_errors.hpp"
+#include "platform/egl_errors.hpp"
 
 namespace skin {
 namespace {

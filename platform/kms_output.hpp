@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "gl_context.hpp"
+#include "platform/gl_context.hpp"
 
 namespace skin {
 

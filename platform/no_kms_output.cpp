@@ -1,5 +1,5 @@
 // The build found no libdrm/libgbm: the kiosk's --output kms says so.
-#include "kms_output.hpp"
+#include "platform/kms_output.hpp"
 
 namespace skin {
 

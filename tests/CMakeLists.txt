@@ -8,6 +8,9 @@ function(skin_add_test name)
   cmake_parse_arguments(T "GL" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
+  if(T_GL)
+    target_link_libraries(${name} PRIVATE skin_platform)  # gl_test_env.hpp opens the context
+  endif()
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_options(${name} PRIVATE ${SKIN_WARNINGS})
   target_compile_definitions(${name} PRIVATE

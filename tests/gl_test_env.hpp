@@ -10,7 +10,7 @@
 
 #include "gl/capabilities.hpp"
 #include "gl/gl.hpp"
-#include "gl_context.hpp"
+#include "platform/gl_context.hpp"
 
 namespace skin::test {
 

@@ -10,12 +10,12 @@
 #include <set>
 #include <sstream>
 
-#include "bench_command.hpp"
-#include "bench_plot.hpp"
-#include "bench_sweep.hpp"
+#include "app/bench_command.hpp"
+#include "bench/bench_plot.hpp"
+#include "bench/bench_sweep.hpp"
+#include "bench/plot_canvas.hpp"
 #include "config/board_catalog.hpp"
 #include "gl_test_env.hpp"
-#include "plot_canvas.hpp"
 #include "scene/default_head.hpp"
 
 namespace skin {

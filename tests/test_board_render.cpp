@@ -27,9 +27,9 @@
 
 #include "config/board_catalog.hpp"
 #include "config/board_config.hpp"
+#include "control/quality_switch.hpp"
 #include "gl/objects.hpp"
 #include "gl_test_env.hpp"
-#include "quality_switch.hpp"
 #include "render/renderer.hpp"
 #include "scene/default_head.hpp"
 
@@ -199,7 +199,7 @@ class ScriptedSelector final : public GpioLineSource {
   ScriptedSelector(unsigned initial, std::vector<EdgeEvent> events, const int64_t* now_ns)
       : levels_(initial), events_(std::move(events)), now_ns_(now_ns) {}
 
-  bool open(const QualitySwitchWiring& wiring, std::string* error) override {
+  bool open(const GpioLineRequest& wiring, std::string* error) override {
     if (wiring.lines.size() != 2) {
       *error = "scripted selector: wants 2 lines";
       return false;

@@ -13,7 +13,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "gl_context.hpp"
+#include "platform/gl_context.hpp"
 
 namespace skin {
 namespace {

@@ -6,9 +6,10 @@
 
 #include <cmath>
 
+#include "base/image_io.hpp"
 #include "gl_test_env.hpp"
 #include "passes/final_pass.hpp"
-#include "render/image_io.hpp"
+#include "passes/mesh_upload.hpp"
 #include "test_scenes.hpp"
 
 namespace skin {
@@ -41,7 +42,7 @@ class FinalPassTest : public test::GlTest {
   // half (u < 0.5) carrying `left_visibility` of the key light and the right half all of it.
   std::vector<float> render(float left_visibility) {
     const Mesh quad = test::makeQuad(0.2f, 0.0f);
-    MeshBuffer buffer(quad);
+    MeshBuffer buffer = uploadMesh(quad);
     const glm::vec3 eye(0.0f, 0.0f, 0.5f);
     const glm::mat4 clip = glm::perspective(glm::radians(30.0f), 1.0f, 0.05f, 5.0f) *
                            glm::lookAt(eye, glm::vec3(0.0f), glm::vec3(0, 1, 0));

@@ -14,8 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "base/image_io.hpp"
 #include "gl_test_env.hpp"
-#include "render/image_io.hpp"
 #include "render/renderer.hpp"
 #include "scene/default_head.hpp"
 #include "scene/gltf_loader.hpp"

@@ -8,8 +8,9 @@
 #include <cerrno>
 
 #include "config/board_catalog.hpp"
+#include "control/quality_switch.hpp"
 #include "fake_gpiod.h"
-#include "gpiod_v1_backend.hpp"
+#include "platform/gpio/gpiod_v1_backend.hpp"
 
 namespace skin {
 namespace {

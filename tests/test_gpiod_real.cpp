@@ -5,7 +5,8 @@
 #include <filesystem>
 
 #include "config/board_catalog.hpp"
-#include "quality_switch.hpp"
+#include "control/quality_switch.hpp"
+#include "setup/gpio_check.hpp"
 
 namespace skin {
 namespace {

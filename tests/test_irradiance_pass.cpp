@@ -5,6 +5,7 @@
 
 #include "gl_test_env.hpp"
 #include "passes/irradiance_pass.hpp"
+#include "passes/mesh_upload.hpp"
 #include "test_scenes.hpp"
 
 namespace skin {
@@ -18,7 +19,7 @@ class IrradiancePassTest : public test::GlTest {
                          const std::vector<glm::vec3>& radiance, const TextureFormat& format,
                          float encode_scale) {
     const Mesh quad = test::makeQuad(0.2f, 0.0f, 0.25f, 0.75f);
-    MeshBuffer buffer(quad);
+    MeshBuffer buffer = uploadMesh(quad);
     RenderTarget light_map(kSize, kSize, format, DepthAttachment::kNone, "test light map");
     MeshDraw draw;
     draw.mesh = &buffer;

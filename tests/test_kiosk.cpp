@@ -28,11 +28,11 @@
 #include <stb_image.h>
 
 #include "gl/objects.hpp"
-#include "kiosk_dump.hpp"
-#include "kiosk_loop.hpp"
-#include "kiosk_pose_script.hpp"
-#include "kiosk_signals.hpp"
-#include "kiosk_stats.hpp"
+#include "kiosk/kiosk_dump.hpp"
+#include "kiosk/kiosk_loop.hpp"
+#include "kiosk/kiosk_pose_script.hpp"
+#include "kiosk/kiosk_signals.hpp"
+#include "kiosk/kiosk_stats.hpp"
 
 namespace fs = std::filesystem;
 

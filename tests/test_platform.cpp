@@ -3,9 +3,9 @@
 
 #include <cstdlib>
 
-#include "egl_errors.hpp"
 #include "gl/objects.hpp"
 #include "gl_test_env.hpp"
+#include "platform/egl_errors.hpp"
 
 namespace skin {
 namespace {

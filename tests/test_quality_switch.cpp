@@ -5,7 +5,7 @@
 #include <deque>
 
 #include "config/board_catalog.hpp"
-#include "quality_switch.hpp"
+#include "control/quality_switch.hpp"
 
 namespace skin {
 namespace {
@@ -27,7 +27,7 @@ class ScriptedSource : public GpioLineSource {
     int reads = 0;
   };
   explicit ScriptedSource(Script* script) : s_(script) {}
-  bool open(const QualitySwitchWiring&, std::string* error) override {
+  bool open(const GpioLineRequest&, std::string* error) override {
     *error = s_->open_error;
     return s_->open_error.empty();
   }

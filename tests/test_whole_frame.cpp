@@ -4,9 +4,9 @@
 
 #include <cmath>
 
+#include "base/image_io.hpp"
 #include "gl/objects.hpp"
 #include "gl_test_env.hpp"
-#include "render/image_io.hpp"
 #include "render/renderer.hpp"
 #include "scene/default_head.hpp"
 #include "test_scenes.hpp"

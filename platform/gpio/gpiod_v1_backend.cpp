@@ -1,7 +1,7 @@
 // libgpiod 1.6 (Debian 12's libgpiod-dev). The lines are requested for both-edge events and
 // their event fds are polled with a zero timeout once per frame, so the render loop never waits
 // and the debounce works on the kernel's event timestamps, not on frame times.
-#include "gpiod_v1_backend.hpp"
+#include "platform/gpio/gpiod_v1_backend.hpp"
 
 #include <gpiod.h>
 #include <poll.h>
@@ -19,19 +19,19 @@ std::string errnoText(int err) {
   return std::string(errnoName(err)) + ": " + std::strerror(err);
 }
 
-int requestFlags(const QualitySwitchWiring& w) {
+int requestFlags(const GpioLineRequest& w) {
   int flags = 0;
   if (w.active_low) flags |= GPIOD_LINE_REQUEST_FLAG_ACTIVE_LOW;
   switch (w.bias) {
-    case GpioBias::kAsIs:
+    case GpioLineBias::kAsIs:
       break;
-    case GpioBias::kDisabled:
+    case GpioLineBias::kDisabled:
       flags |= GPIOD_LINE_REQUEST_FLAG_BIAS_DISABLE;
       break;
-    case GpioBias::kPullUp:
+    case GpioLineBias::kPullUp:
       flags |= GPIOD_LINE_REQUEST_FLAG_BIAS_PULL_UP;
       break;
-    case GpioBias::kPullDown:
+    case GpioLineBias::kPullDown:
       flags |= GPIOD_LINE_REQUEST_FLAG_BIAS_PULL_DOWN;
       break;
   }
@@ -42,7 +42,7 @@ class GpiodV1LineSource : public GpioLineSource {
  public:
   ~GpiodV1LineSource() override { close(); }
 
-  bool open(const QualitySwitchWiring& wiring, std::string* error) override {
+  bool open(const GpioLineRequest& wiring, std::string* error) override {
     close();
     if (!wiring.chip.empty()) {
       errno = 0;
@@ -154,7 +154,7 @@ class GpiodV1LineSource : public GpioLineSource {
     return s;
   }
 
-  bool openLine(const QualitySwitchWiring& w, const GpioLineRef& ref, std::string* error) {
+  bool openLine(const GpioLineRequest& w, const GpioLineId& ref, std::string* error) {
     Line l;
     errno = 0;
     if (!ref.by_name) {
@@ -206,7 +206,7 @@ class GpiodV1LineSource : public GpioLineSource {
     return true;
   }
 
-  static std::string requestHint(int err, gpiod_line* line, const QualitySwitchWiring& w) {
+  static std::string requestHint(int err, gpiod_line* line, const GpioLineRequest& w) {
     if (err == EBUSY) {
       const char* holder = gpiod_line_consumer(line);
       return std::string(": line busy, already requested by ") +
@@ -215,7 +215,7 @@ class GpiodV1LineSource : public GpioLineSource {
              " (gpioinfo shows it)";
     }
     if (err == EACCES || err == EPERM) return ": permission denied";
-    if (err == EINVAL && w.bias != GpioBias::kAsIs) {
+    if (err == EINVAL && w.bias != GpioLineBias::kAsIs) {
       return ": the kernel rejected the flags; bias needs Linux 5.5 or later, try \"bias\": "
              "\"as-is\"";
     }

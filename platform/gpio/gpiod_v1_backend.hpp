@@ -4,7 +4,7 @@
 
 #include <memory>
 
-#include "quality_switch.hpp"
+#include "platform/gpio/line_source.hpp"
 
 namespace skin {
 

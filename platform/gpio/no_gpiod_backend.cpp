@@ -1,6 +1,6 @@
 // The line source of a build without libgpiod: the switch reports why and the board's default
 // preset stays.
-#include "quality_switch.hpp"
+#include "platform/gpio/line_source.hpp"
 
 namespace skin {
 
@@ -8,7 +8,7 @@ namespace {
 
 class NoGpiodLineSource : public GpioLineSource {
  public:
-  bool open(const QualitySwitchWiring&, std::string* error) override {
+  bool open(const GpioLineRequest&, std::string* error) override {
     *error =
         "skinrender was built without libgpiod (libgpiod-dev 1.x not found at configure "
         "time)";

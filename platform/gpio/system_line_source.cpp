@@ -1,5 +1,5 @@
 // The line source skinrender uses when libgpiod 1.x was found.
-#include "gpiod_v1_backend.hpp"
+#include "platform/gpio/gpiod_v1_backend.hpp"
 
 namespace skin {
 

@@ -1,6 +1,6 @@
-#include "bench_command.hpp"
+#include "app/bench_command.hpp"
 
-#include "cli_common.hpp"
+#include "app/cli_common.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -12,7 +12,7 @@
 #include <iostream>
 #include <sstream>
 
-#include "bench_plot.hpp"
+#include "bench/bench_plot.hpp"
 #include "config/board_catalog.hpp"
 #include "gl/gl.hpp"
 #include "scene/default_head.hpp"

@@ -7,8 +7,8 @@
 
 #include <CLI/CLI.hpp>
 
-#include "bench_sweep.hpp"
-#include "gl_context.hpp"
+#include "bench/bench_sweep.hpp"
+#include "platform/gl_context.hpp"
 
 namespace skin {
 

@@ -1,13 +1,11 @@
-#include "cli_common.hpp"
+#include "app/cli_common.hpp"
 
 #include <cstdio>
 #include <iostream>
 
 #include "config/board_config.hpp"
 #include "gl/gl.hpp"
-#include "gl_context.hpp"
-#include "scene/default_head.hpp"
-#include "scene/gltf_loader.hpp"
+#include "platform/gl_context.hpp"
 #include "scene/input_error.hpp"
 
 namespace skin {
@@ -45,23 +43,6 @@ void addPlatformOption(CLI::App& command, PlatformChoice* platform) {
                   "Headless platform: auto (EGL, then OSMesa), egl, osmesa")
       ->transform(CLI::CheckedTransformer(kPlatforms, CLI::ignore_case))
       ->default_str("auto");
-}
-
-GpuLimits gpuLimitsOf(const GlCapabilities& caps) {
-  GpuLimits limits;
-  limits.max_texture_size = caps.max_texture_size;
-  limits.float_render_targets = caps.half_float_render_targets;
-  limits.renderer = caps.renderer;
-  return limits;
-}
-
-Scene loadSceneOrDefault(const std::string& path, const std::string& sidecar) {
-  if (path.empty()) return makeDefaultHeadScene();
-  LoadOptions load_options;
-  load_options.sidecar_path = sidecar;
-  LoadResult loaded = loadGltfScene(path, load_options);
-  for (const auto& w : loaded.warnings) std::cerr << "skinrender: warning: " << w << "\n";
-  return std::move(loaded.scene);
 }
 
 int reportFailures(const std::function<int()>& command) {

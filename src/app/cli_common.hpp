@@ -10,8 +10,9 @@
 
 #include "config/board_config.hpp"
 #include "gl/capabilities.hpp"
-#include "gl_context.hpp"
+#include "platform/gl_context.hpp"
 #include "scene/scene.hpp"
+#include "setup/settings_resolver.hpp"
 
 namespace skin {
 
@@ -28,13 +29,6 @@ CLI::Validator sizeValidator();
 
 // --platform auto|egl|osmesa, the same for every subcommand that opens a context.
 void addPlatformOption(CLI::App& command, PlatformChoice* platform);
-
-// The built-in head when `path` is empty, else the glTF file (with its side-car); the loader's
-// warnings go to stderr, one line each. Throws InputError for a bad file.
-// What fitBoardToLimits needs to know of this context.
-GpuLimits gpuLimitsOf(const GlCapabilities& caps);
-
-Scene loadSceneOrDefault(const std::string& path, const std::string& sidecar);
 
 // Runs `command` and turns every exception into one line and an exit code: 2 for bad input
 // (BadOption and other std::invalid_argument, board ConfigError, glTF InputError), 1 for GL,

@@ -1,10 +1,10 @@
-#include "kiosk_command.hpp"
+#include "app/kiosk_command.hpp"
 
-#include "cli_common.hpp"
+#include "app/cli_common.hpp"
 
 #include <cstdlib>
 
-#include "kiosk_signals.hpp"
+#include "kiosk/kiosk_signals.hpp"
 
 namespace skin {
 

@@ -3,7 +3,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "kiosk_loop.hpp"
+#include "kiosk/kiosk_loop.hpp"
 
 namespace skin {
 

@@ -3,13 +3,14 @@
 
 #include <iostream>
 
-#include "bench_command.hpp"
+#include "app/bench_command.hpp"
+#include "app/kiosk_command.hpp"
+#include "app/reference_command.hpp"
+#include "app/render_command.hpp"
 #include "config/board_catalog.hpp"
 #include "config/board_config.hpp"
-#include "kiosk_command.hpp"
-#include "quality_switch.hpp"
-#include "reference_command.hpp"
-#include "render_command.hpp"
+#include "control/quality_switch.hpp"
+#include "setup/gpio_check.hpp"
 
 namespace {
 

@@ -1,6 +1,6 @@
-#include "reference_command.hpp"
+#include "app/reference_command.hpp"
 
-#include "cli_common.hpp"
+#include "app/cli_common.hpp"
 
 #include <cstdio>
 #include <iostream>
@@ -18,9 +18,9 @@
 #include <stb_image.h>
 #pragma GCC diagnostic pop
 
+#include "base/image_io.hpp"
 #include "reference/image_metrics.hpp"
 #include "reference/reference_renderer.hpp"
-#include "render/image_io.hpp"
 #include "scene/default_head.hpp"
 #include "scene/gltf_loader.hpp"
 #include "scene/input_error.hpp"

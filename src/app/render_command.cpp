@@ -1,6 +1,7 @@
-#include "render_command.hpp"
+#include "app/render_command.hpp"
 
-#include "cli_common.hpp"
+#include "app/cli_common.hpp"
+#include "app/stage_files.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -12,19 +13,20 @@
 #include <fstream>
 #include <iostream>
 
+#include "base/image_io.hpp"
 #include "config/board_catalog.hpp"
 #include "config/board_config.hpp"
+#include "control/quality_switch.hpp"
+#include "control/scripted_line_source.hpp"
 #include "gl/capabilities.hpp"
 #include "gl/gl.hpp"
 #include "gl/objects.hpp"
 #include "passes/blur_kernel.hpp"
 #include "render/camera_rig.hpp"
-#include "render/image_io.hpp"
 #include "render/renderer.hpp"
 #include "scene/default_head.hpp"
 #include "scene/gltf_loader.hpp"
 #include "scene/input_error.hpp"
-#include "scripted_line_source.hpp"
 
 namespace skin {
 namespace {
@@ -350,7 +352,9 @@ int renderCommand(const RenderOptions& options) {
       scene.camera = orbitCameraAround(renderer->headCenter(), renderer->headRadius(), orbit);
       renderer->setCamera(scene.camera);
     }
-    const FrameStats stats = renderer->renderFrame(last ? options.dump_dir : "");
+    StageFiles stage_files(options.dump_dir);
+    const bool dump = last && !options.dump_dir.empty();
+    const FrameStats stats = renderer->renderFrame(dump ? &stage_files : nullptr);
     nlohmann::json passes = nlohmann::json::array();
     std::map<std::string, int> seen;
     for (const PassTiming& p : stats.passes) {

@@ -7,8 +7,8 @@
 
 #include <CLI/CLI.hpp>
 
-#include "gl_context.hpp"
-#include "render/render_settings.hpp"
+#include "config/render_settings.hpp"
+#include "platform/gl_context.hpp"
 
 namespace skin {
 

@@ -3,7 +3,6 @@
 #include <cstring>
 
 #include "gl/gl.hpp"
-#include "gl_context.hpp"
 
 namespace skin {
 namespace {
@@ -25,7 +24,7 @@ bool hasGlExtension(const char* name) {
 
 }  // namespace
 
-GlCapabilities detectCapabilities(const GlContext& context) {
+GlCapabilities detectCapabilities(const GlProcAddress& proc_address) {
   GlCapabilities caps;
   caps.version = glString(GL_VERSION);
   caps.renderer = glString(GL_RENDERER);
@@ -46,8 +45,8 @@ GlCapabilities detectCapabilities(const GlContext& context) {
   } else {
     caps.half_float_render_targets = true;  // core since GL 3.0
     // Desktop GL names the 64-bit query read without the EXT suffix (core in 3.3).
-    auto core_read = reinterpret_cast<PFNGLGETQUERYOBJECTUI64VEXTPROC>(
-        context.procAddress("glGetQueryObjectui64v"));
+    auto core_read =
+        reinterpret_cast<PFNGLGETQUERYOBJECTUI64VEXTPROC>(proc_address("glGetQueryObjectui64v"));
     const bool core_timer = (caps.major > 3 || (caps.major == 3 && caps.minor >= 3)) ||
                             hasGlExtension("GL_ARB_timer_query");
     if (core_timer && core_read) {

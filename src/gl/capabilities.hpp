@@ -1,11 +1,10 @@
 // What the live context can do, read once after it is made current.
 #pragma once
 
+#include <functional>
 #include <string>
 
 namespace skin {
-
-class GlContext;
 
 struct GlCapabilities {
   bool is_gles = true;  // false on OSMesa's desktop core profile
@@ -25,8 +24,13 @@ struct GlCapabilities {
   bool timer_query_disjoint = false;  // GL_GPU_DISJOINT_EXT must be checked
 };
 
+// The platform's entry-point lookup (eglGetProcAddress, OSMesaGetProcAddress): this layer takes
+// it as a function so it needs no platform header.
+using GlProcAddress = std::function<void*(const char* name)>;
+
 // Reads the capabilities and, where the timer query comes from desktop GL core rather than
-// the GLES extension, routes the EXT entry points to their core equivalents.
-GlCapabilities detectCapabilities(const GlContext& context);
+// the GLES extension, routes the EXT entry points to their core equivalents (looked up through
+// `proc_address`).
+GlCapabilities detectCapabilities(const GlProcAddress& proc_address);
 
 }  // namespace skin

@@ -4,40 +4,20 @@
 #include <vector>
 
 namespace skin {
-namespace {
 
-struct Vertex {
-  glm::vec3 position;
-  glm::vec3 normal;
-  glm::vec4 tangent;
-  glm::vec2 uv0;
-  glm::vec2 light_map_uv;
-};
-
-}  // namespace
-
-MeshBuffer::MeshBuffer(const Mesh& mesh)
+MeshBuffer::MeshBuffer(const std::vector<MeshVertex>& vertices,
+                       const std::vector<std::uint32_t>& indices, const std::string& name)
     : vertex_array_(genVertexArray()), vertices_(genBuffer()), indices_(genBuffer()) {
-  const std::size_t n = mesh.vertexCount();
-  std::vector<Vertex> vertices(n);
-  const auto& light_map_uv = mesh.lightMapUv();
-  for (std::size_t i = 0; i < n; ++i) {
-    Vertex& v = vertices[i];
-    v.position = mesh.positions[i];
-    v.normal = i < mesh.normals.size() ? mesh.normals[i] : glm::vec3(0.0f, 0.0f, 1.0f);
-    v.tangent = i < mesh.tangents.size() ? mesh.tangents[i] : glm::vec4(1.0f, 0.0f, 0.0f, 1.0f);
-    v.uv0 = i < mesh.uv0.size() ? mesh.uv0[i] : glm::vec2(0.0f);
-    v.light_map_uv = i < light_map_uv.size() ? light_map_uv[i] : glm::vec2(0.0f);
-  }
+  using Vertex = MeshVertex;
   glBindVertexArray(vertex_array_.get());
   glBindBuffer(GL_ARRAY_BUFFER, vertices_.get());
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices.size() * sizeof(Vertex)),
                vertices.data(), GL_STATIC_DRAW);
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, indices_.get());
   glBufferData(GL_ELEMENT_ARRAY_BUFFER,
-               static_cast<GLsizeiptr>(mesh.indices.size() * sizeof(std::uint32_t)),
-               mesh.indices.data(), GL_STATIC_DRAW);
-  checkGl("glBufferData(mesh '" + mesh.name + "')");
+               static_cast<GLsizeiptr>(indices.size() * sizeof(std::uint32_t)), indices.data(),
+               GL_STATIC_DRAW);
+  checkGl("glBufferData(mesh '" + name + "')");
   auto attrib = [](GLuint location, GLint components, std::size_t offset) {
     glEnableVertexAttribArray(location);
     glVertexAttribPointer(location, components, GL_FLOAT, GL_FALSE, sizeof(Vertex),
@@ -49,8 +29,8 @@ MeshBuffer::MeshBuffer(const Mesh& mesh)
   attrib(attribute::kUv0, 2, offsetof(Vertex, uv0));
   attrib(attribute::kLightMapUv, 2, offsetof(Vertex, light_map_uv));
   glBindVertexArray(0);
-  index_count_ = static_cast<GLsizei>(mesh.indices.size());
-  bytes_ = vertices.size() * sizeof(Vertex) + mesh.indices.size() * sizeof(std::uint32_t);
+  index_count_ = static_cast<GLsizei>(indices.size());
+  bytes_ = vertices.size() * sizeof(Vertex) + indices.size() * sizeof(std::uint32_t);
 }
 
 void MeshBuffer::draw() const {

@@ -2,8 +2,13 @@
 // Attribute locations are fixed so every shader in shaders_es/ agrees on them.
 #pragma once
 
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
 #include "gl/objects.hpp"
-#include "scene/scene.hpp"
 
 namespace skin {
 
@@ -14,6 +19,15 @@ inline constexpr GLuint kTangent = 2;
 inline constexpr GLuint kUv0 = 3;
 inline constexpr GLuint kLightMapUv = 4;
 }  // namespace attribute
+
+// One interleaved vertex as every shader reads it (attribute locations above).
+struct MeshVertex {
+  glm::vec3 position;
+  glm::vec3 normal;
+  glm::vec4 tangent;
+  glm::vec2 uv0;
+  glm::vec2 light_map_uv;
+};
 
 // Some of a mesh's triangles, as an index buffer of their own, refilled as often as the
 // subset changes (per frame: the triangles that can face the camera).
@@ -31,7 +45,9 @@ class TriangleSubset {
 class MeshBuffer {
  public:
   MeshBuffer() = default;
-  explicit MeshBuffer(const Mesh& mesh);
+  // `name` is for error messages.
+  MeshBuffer(const std::vector<MeshVertex>& vertices, const std::vector<std::uint32_t>& indices,
+             const std::string& name);
   void draw() const;
   // Only the triangles of `subset` (indices into this mesh's vertices); all when null.
   void draw(const TriangleSubset* subset) const;

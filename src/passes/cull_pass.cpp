@@ -67,14 +67,4 @@ void CullPass::run(const RenderTarget& target, const std::vector<MeshDraw>& skin
   checkGl("cull pass");
 }
 
-void useCullMask(bool enabled) {
-  if (enabled) {
-    glEnable(GL_DEPTH_TEST);
-    glDepthFunc(GL_EQUAL);
-    glDepthMask(GL_FALSE);
-  } else {
-    glDisable(GL_DEPTH_TEST);
-  }
-}
-
 }  // namespace skin

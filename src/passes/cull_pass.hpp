@@ -32,7 +32,4 @@ class CullPass {
   GLsizei ring_vertex_count_ = 0;
 };
 
-// State for the passes after culling: depth test EQUAL 0, no depth writes.
-void useCullMask(bool enabled);
-
 }  // namespace skin

@@ -1,5 +1,7 @@
 #include "passes/final_pass.hpp"
 
+#include "passes/pass_support.hpp"
+
 #include <cmath>
 
 namespace skin {

@@ -1,6 +1,6 @@
 #include "passes/irradiance_pass.hpp"
 
-#include "passes/cull_pass.hpp"
+#include "passes/pass_support.hpp"
 
 namespace skin {
 
@@ -8,16 +8,6 @@ IrradiancePass::IrradiancePass(bool half_float_target)
     : program_("texture_space.vert", "irradiance.frag",
                half_float_target ? std::vector<std::string>{"LIGHT_MAP_HALF_FLOAT 1"}
                                  : std::vector<std::string>{}) {}
-
-void beginTextureSpaceRaster(const RenderTarget& target, bool cull_mask) {
-  target.bindForDrawing();
-  // UV charts may be wound either way, and every covered texel must be shaded exactly once.
-  glDisable(GL_CULL_FACE);
-  useCullMask(cull_mask);
-  glDisable(GL_BLEND);
-  glClearColor(0.0f, 0.0f, 0.0f, 0.0f);
-  glClear(GL_COLOR_BUFFER_BIT);
-}
 
 void IrradiancePass::run(const RenderTarget& light_map, const std::vector<MeshDraw>& skin,
                          const Lighting& lighting, float encode_scale, bool cull_mask) const {

@@ -21,9 +21,3 @@ class IrradiancePass {
 };
 
 }  // namespace skin
-
-namespace skin {
-// Binds `target`, clears its colour to (0,0,0,0) and sets the state for a texture-space raster
-// (depth test EQUAL against the cull mask when `cull_mask`).
-void beginTextureSpaceRaster(const RenderTarget& target, bool cull_mask);
-}  // namespace skin

@@ -72,6 +72,4 @@ struct Lighting {
 namespace skin {
 class Program;
 // Uniforms every lit pass shares (light arrays, the shadow map) and every mesh pass shares.
-void setLightingUniforms(const Program& program, const Lighting& lighting);
-void setMeshUniforms(const Program& program, const MeshDraw& draw);
 }  // namespace skin

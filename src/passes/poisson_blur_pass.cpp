@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "passes/cull_pass.hpp"
+#include "passes/pass_support.hpp"
 
 namespace skin {
 

@@ -1,6 +1,6 @@
 #include "passes/stretch_map_pass.hpp"
 
-#include "passes/irradiance_pass.hpp"
+#include "passes/pass_support.hpp"
 
 namespace skin {
 

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "render/render_settings.hpp"
+#include "config/render_settings.hpp"
 
 namespace skin {
 

@@ -5,17 +5,19 @@
 #include <algorithm>
 #include <cmath>
 
+#include "base/image_io.hpp"
 #include "gl/program.hpp"
 #include "passes/cull_pass.hpp"
 #include "passes/final_pass.hpp"
 #include "passes/hair_shadow_pass.hpp"
 #include "passes/irradiance_pass.hpp"
+#include "passes/mesh_upload.hpp"
+#include "passes/pass_support.hpp"
 #include "passes/poisson_blur_pass.hpp"
 #include "passes/preintegrated_lut.hpp"
 #include "passes/shadow_pass.hpp"
 #include "passes/stretch_map_pass.hpp"
 #include "passes/texture_view_pass.hpp"
-#include "render/image_io.hpp"
 
 namespace skin {
 
@@ -109,7 +111,7 @@ Renderer::Renderer(const GlCapabilities& caps, const Scene& scene, const RenderS
 
   for (const SceneObject& object : scene.objects) {
     auto gpu = std::make_unique<GpuObject>();
-    gpu->mesh = MeshBuffer(object.mesh);
+    gpu->mesh = uploadMesh(object.mesh);
     gpu->role = object.role;
     gpu->model = glm::dmat4(object.model);
     const Material& m = object.material;
@@ -393,7 +395,7 @@ double Renderer::estimateTexelFraction() const {
   return kept / uv_area_total_;
 }
 
-FrameStats Renderer::renderFrame(const std::string& dump_dir) {
+FrameStats Renderer::renderFrame(StageSink* stages) {
   const double start = nowMs();
   FrameStats stats;
   stats.frame = frame_++;
@@ -482,14 +484,14 @@ FrameStats Renderer::renderFrame(const std::string& dump_dir) {
       }
     }
     timer_.end();
-    if (!dump_dir.empty()) {
+    if (stages) {
       switch (pass.kind) {
         case PassKind::kShadow: {
           RenderTarget view_target(shadow_map_.size(), shadow_map_.size(), formats::kRgba8,
                                    DepthAttachment::kNone, "shadow map view");
           if (!view_pass_) view_pass_ = std::make_unique<TextureViewPass>();
           view_pass_->run(shadow_map_.texture(), view_target, true, true);
-          dumpStage(dump_dir, "shadow_map.png", view_target, false);
+          dumpStage(*stages, "shadow_map.png", view_target, false);
           break;
         }
         case PassKind::kHairShadow: {
@@ -497,25 +499,25 @@ FrameStats Renderer::renderFrame(const std::string& dump_dir) {
                                    DepthAttachment::kNone, "hair opacity view");
           if (!view_pass_) view_pass_ = std::make_unique<TextureViewPass>();
           view_pass_->run(shadow_map_.hairOpacity(), view_target, false, false);
-          dumpStage(dump_dir, "hair_shadow.png", view_target, false);
+          dumpStage(*stages, "hair_shadow.png", view_target, false);
           break;
         }
         case PassKind::kCull:
           break;
         case PassKind::kIrradiance:
-          dumpStage(dump_dir, "lightmap_0_irradiance.png", light_map_[0], true);
-          if (stretch_map_) dumpStage(dump_dir, "stretch_map.png", stretch_map_, false);
+          dumpStage(*stages, "lightmap_0_irradiance.png", light_map_[0], true);
+          if (stretch_map_) dumpStage(*stages, "stretch_map.png", stretch_map_, false);
           break;
         case PassKind::kBlur:
-          dumpStage(dump_dir, "lightmap_" + std::to_string(pass.blur_index + 1) + "_blur.png",
+          dumpStage(*stages, "lightmap_" + std::to_string(pass.blur_index + 1) + "_blur.png",
                     light_map_[current], true);
           if (pass.blur_index + 1 == pass.blur_count) {
-            dumpStage(dump_dir, "lightmap_combined.png", stage_sum_[current], true);
+            dumpStage(*stages, "lightmap_combined.png", stage_sum_[current], true);
           }
           break;
         case PassKind::kFinal:
-          writePng(dump_dir + "/final.png", final_target_.width(), final_target_.height(), 4,
-                   finalImageRgba8());
+          stages->stage("final.png", final_target_.width(), final_target_.height(),
+                        finalImageRgba8());
           break;
       }
     }
@@ -562,8 +564,8 @@ double Renderer::cullMaskCoverage() const {
   return covered ? static_cast<double>(kept) / covered : 0.0;
 }
 
-void Renderer::dumpStage(const std::string& dir, const std::string& name,
-                         const RenderTarget& target, bool light_map) const {
+void Renderer::dumpStage(StageSink& stages, const std::string& name, const RenderTarget& target,
+                         bool light_map) const {
   std::vector<std::uint8_t> pixels;
   if (light_map) {
     pixels = linearToDisplayRgba8(target.readRgbaFloat(), 1.0f / encode_scale_);
@@ -571,7 +573,7 @@ void Renderer::dumpStage(const std::string& dir, const std::string& name,
     pixels = target.readRgba8();
   }
   // Texture rows start at v = 0, which is the top of an image in glTF's convention.
-  writePng(dir + "/" + name, target.width(), target.height(), 4, pixels);
+  stages.stage(name, target.width(), target.height(), pixels);
 }
 
 std::vector<std::uint8_t> Renderer::finalImageRgba8() const {

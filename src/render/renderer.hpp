@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "config/render_settings.hpp"
 #include "gl/capabilities.hpp"
 #include "gl/mesh_buffer.hpp"
 #include "gl/pass_timer.hpp"
@@ -13,7 +14,7 @@
 #include "passes/blur_kernel.hpp"
 #include "passes/pass_inputs.hpp"
 #include "render/frame_plan.hpp"
-#include "render/render_settings.hpp"
+#include "render/stage_sink.hpp"
 #include "scene/scene.hpp"
 
 namespace skin {
@@ -49,8 +50,9 @@ class Renderer {
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
 
-  // Runs one frame; when `dump_dir` is set, writes every stage as a PNG there.
-  FrameStats renderFrame(const std::string& dump_dir = "");
+  // Runs one frame; when `stages` is given, hands it every stage of the frame (read back, so it
+  // stalls the pipeline).
+  FrameStats renderFrame(StageSink* stages = nullptr);
 
   // The final image, RGBA8 sRGB, row 0 at the top.
   std::vector<std::uint8_t> finalImageRgba8() const;
@@ -93,7 +95,7 @@ class Renderer {
   // Per skin draw, the triangles with a vertex that can face the camera: the culled passes
   // rasterize only those (the cull mask still decides per texel).
   void updateFacingTriangles();
-  void dumpStage(const std::string& dir, const std::string& name, const RenderTarget& target,
+  void dumpStage(StageSink& stages, const std::string& name, const RenderTarget& target,
                  bool light_map) const;
 
   GlCapabilities caps_;

@@ -1,4 +1,4 @@
-#include "kiosk_stats.hpp"
+#include "kiosk/kiosk_stats.hpp"
 
 #include <fcntl.h>
 #include <unistd.h>

@@ -1,4 +1,4 @@
-#include "kiosk_pose_script.hpp"
+#include "kiosk/kiosk_pose_script.hpp"
 
 #include <cmath>
 #include <fstream>

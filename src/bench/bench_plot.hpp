@@ -5,8 +5,8 @@
 
 #include <string>
 
-#include "bench_sweep.hpp"
-#include "plot_canvas.hpp"
+#include "bench/bench_sweep.hpp"
+#include "bench/plot_canvas.hpp"
 
 namespace skin {
 

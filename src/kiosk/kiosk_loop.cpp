@@ -1,4 +1,4 @@
-#include "kiosk_loop.hpp"
+#include "kiosk/kiosk_loop.hpp"
 
 #include <sys/stat.h>
 #include <nlohmann/json.hpp>
@@ -12,20 +12,20 @@
 #include <sstream>
 #include <thread>
 
-#include "cli_common.hpp"
 #include "config/board_catalog.hpp"
 #include "config/board_config.hpp"
+#include "control/quality_switch.hpp"
+#include "control/scripted_line_source.hpp"
 #include "gl/capabilities.hpp"
 #include "gl/gl.hpp"
 #include "gl/objects.hpp"
-#include "kiosk_display.hpp"
-#include "kiosk_dump.hpp"
-#include "kiosk_pose_script.hpp"
-#include "kiosk_stats.hpp"
-#include "quality_switch.hpp"
+#include "kiosk/kiosk_display.hpp"
+#include "kiosk/kiosk_dump.hpp"
+#include "kiosk/kiosk_pose_script.hpp"
+#include "kiosk/kiosk_stats.hpp"
 #include "render/camera_rig.hpp"
 #include "scene/input_error.hpp"
-#include "scripted_line_source.hpp"
+#include "setup/settings_resolver.hpp"
 
 namespace skin {
 namespace {

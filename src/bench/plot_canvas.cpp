@@ -1,4 +1,4 @@
-#include "plot_canvas.hpp"
+#include "bench/plot_canvas.hpp"
 
 #include <algorithm>
 #include <cctype>

@@ -1,19 +1,13 @@
 // The quality switch's pure logic: edge events in, a settled switch position out. No libgpiod;
-// the backend (gpiod_v1_backend.cpp) and the tests feed it the same way.
+// the platform's line source and the tests feed it the same way.
 #pragma once
 
 #include <cstdint>
 #include <optional>
 
-namespace skin {
+#include "platform/gpio/line_source.hpp"
 
-// One edge on one selector line. Levels are logical (active-low already applied by the backend),
-// timestamps are CLOCK_MONOTONIC nanoseconds.
-struct EdgeEvent {
-  unsigned bit = 0;  // which selector line: 0 = lines[0] (bit 0), 1 = lines[1] (bit 1)
-  bool rising = false;
-  int64_t timestamp_ns = 0;
-};
+namespace skin {
 
 // Debounces a 1- or 2-line selector. A mechanical contact bounces for a few milliseconds, and a
 // rotary switch moves its two bits at slightly different times, so a position counts only once
@@ -44,9 +38,5 @@ class SelectorDebouncer {
   int64_t last_edge_ns_ = 0;
   bool settled_at_reset_ = true;
 };
-
-// Kernels before 5.7 stamp v1 line events with CLOCK_REALTIME, later ones with CLOCK_MONOTONIC.
-// Given both clocks now, returns the event time on the monotonic clock.
-int64_t eventTimeToMonotonicNs(int64_t event_ns, int64_t monotonic_now_ns, int64_t realtime_now_ns);
 
 }  // namespace skin

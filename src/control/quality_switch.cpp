@@ -1,18 +1,10 @@
-#include "quality_switch.hpp"
+#include "control/quality_switch.hpp"
 
-#include <cerrno>
-#include <ctime>
 #include <sstream>
 
 namespace skin {
 
 namespace {
-
-int64_t clockNs(clockid_t clock) {
-  timespec ts{};
-  clock_gettime(clock, &ts);
-  return int64_t{ts.tv_sec} * 1000000000 + ts.tv_nsec;
-}
 
 std::string wiringSummary(const QualitySwitchWiring& w) {
   std::ostringstream out;
@@ -32,54 +24,35 @@ std::string bits(unsigned levels, size_t n) {
   return s;
 }
 
+GpioLineBias lineBiasOf(GpioBias bias) {
+  switch (bias) {
+    case GpioBias::kAsIs:
+      return GpioLineBias::kAsIs;
+    case GpioBias::kDisabled:
+      return GpioLineBias::kDisabled;
+    case GpioBias::kPullUp:
+      return GpioLineBias::kPullUp;
+    case GpioBias::kPullDown:
+      return GpioLineBias::kPullDown;
+  }
+  return GpioLineBias::kAsIs;
+}
+
 }  // namespace
 
-int64_t monotonicNowNs() {
-  return clockNs(CLOCK_MONOTONIC);
-}
-int64_t realtimeNowNs() {
-  return clockNs(CLOCK_REALTIME);
-}
-
-const char* errnoName(int err) {
-  switch (err) {
-    case 0:
-      return "no error";
-    case EPERM:
-      return "EPERM";
-    case ENOENT:
-      return "ENOENT";
-    case EIO:
-      return "EIO";
-    case ENXIO:
-      return "ENXIO";
-    case EBADF:
-      return "EBADF";
-    case EAGAIN:
-      return "EAGAIN";
-    case ENOMEM:
-      return "ENOMEM";
-    case EACCES:
-      return "EACCES";
-    case EBUSY:
-      return "EBUSY";
-    case ENODEV:
-      return "ENODEV";
-    case ENOTDIR:
-      return "ENOTDIR";
-    case EINVAL:
-      return "EINVAL";
-    case EMFILE:
-      return "EMFILE";
-    case ENOTTY:
-      return "ENOTTY";
-    case ENOSYS:
-      return "ENOSYS";
-    case EOPNOTSUPP:
-      return "EOPNOTSUPP";
-    default:
-      return "errno";
+GpioLineRequest lineRequestFor(const QualitySwitchWiring& wiring) {
+  GpioLineRequest request;
+  request.chip = wiring.chip;
+  request.active_low = wiring.active_low;
+  request.bias = lineBiasOf(wiring.bias);
+  for (const GpioLineRef& ref : wiring.lines) {
+    GpioLineId id;
+    id.by_name = ref.by_name;
+    id.offset = ref.offset;
+    id.name = ref.name;
+    request.lines.push_back(id);
   }
+  return request;
 }
 
 QualitySwitch::QualitySwitch(const BoardConfig& board, std::unique_ptr<GpioLineSource> source,
@@ -92,7 +65,7 @@ QualitySwitch::QualitySwitch(const BoardConfig& board, std::unique_ptr<GpioLineS
       current_preset_(board.default_preset) {
   if (!wiring_.enabled || !source_) return;
   std::string error;
-  if (!source_->open(wiring_, &error)) {
+  if (!source_->open(lineRequestFor(wiring_), &error)) {
     fault(error, "staying on the board's default preset");
     return;
   }
@@ -157,7 +130,7 @@ std::string describeSwitchNow(const BoardConfig& board, std::unique_ptr<GpioLine
   out << "wiring: " << wiringSummary(w) << "\n";
   std::string error;
   unsigned levels = 0;
-  if (!source->open(w, &error) || !source->readLevels(&levels, &error)) {
+  if (!source->open(lineRequestFor(w), &error) || !source->readLevels(&levels, &error)) {
     out << "cannot read the switch: " << error << "\n"
         << "skinrender would stay on the default preset '" << board.default_preset << "'\n";
     return out.str();

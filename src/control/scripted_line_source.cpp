@@ -1,4 +1,4 @@
-#include "scripted_line_source.hpp"
+#include "control/scripted_line_source.hpp"
 
 #include <fstream>
 #include <sstream>
@@ -13,7 +13,7 @@ class ScriptedLineSource final : public GpioLineSource {
                      std::string path)
       : levels_(initial), events_(std::move(events)), clock_(clock), path_(std::move(path)) {}
 
-  bool open(const QualitySwitchWiring& wiring, std::string* error) override {
+  bool open(const GpioLineRequest& wiring, std::string* error) override {
     lines_ = static_cast<unsigned>(wiring.lines.size());
     for (const EdgeEvent& e : events_) {
       if (e.bit >= lines_) {

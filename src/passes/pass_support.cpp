@@ -1,8 +1,29 @@
-#include "passes/pass_inputs.hpp"
+#include "passes/pass_support.hpp"
 
+#include "gl/gl.hpp"
 #include "gl/program.hpp"
 
 namespace skin {
+
+void useCullMask(bool enabled) {
+  if (enabled) {
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_EQUAL);
+    glDepthMask(GL_FALSE);
+  } else {
+    glDisable(GL_DEPTH_TEST);
+  }
+}
+
+void beginTextureSpaceRaster(const RenderTarget& target, bool cull_mask) {
+  target.bindForDrawing();
+  // UV charts may be wound either way, and every covered texel must be shaded exactly once.
+  glDisable(GL_CULL_FACE);
+  useCullMask(cull_mask);
+  glDisable(GL_BLEND);
+  glClearColor(0.0f, 0.0f, 0.0f, 0.0f);
+  glClear(GL_COLOR_BUFFER_BIT);
+}
 
 void setLightingUniforms(const Program& program, const Lighting& lighting) {
   program.set("u_light_count", lighting.count);

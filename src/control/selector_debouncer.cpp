@@ -1,6 +1,4 @@
-#include "selector_debouncer.hpp"
-
-#include <cstdlib>
+#include "control/selector_debouncer.hpp"
 
 namespace skin {
 
@@ -25,16 +23,6 @@ void SelectorDebouncer::onEdge(const EdgeEvent& event) {
 std::optional<unsigned> SelectorDebouncer::settledPosition(int64_t now_ns) const {
   if (settled_at_reset_ || now_ns - last_edge_ns_ >= debounce_ns_) return levels_;
   return std::nullopt;
-}
-
-int64_t eventTimeToMonotonicNs(int64_t event_ns, int64_t monotonic_now_ns,
-                               int64_t realtime_now_ns) {
-  // The two clocks differ by decades on any running system, so whichever the stamp is nearer to
-  // is the one it was taken on.
-  if (std::llabs(event_ns - realtime_now_ns) < std::llabs(event_ns - monotonic_now_ns)) {
-    return event_ns - (realtime_now_ns - monotonic_now_ns);
-  }
-  return event_ns;
 }
 
 }  // namespace skin

@@ -14,9 +14,9 @@
 #include <vector>
 
 #include "config/board_config.hpp"
+#include "config/render_settings.hpp"
 #include "gl/capabilities.hpp"
 #include "reference/image_metrics.hpp"
-#include "render/render_settings.hpp"
 #include "scene/scene.hpp"
 
 namespace skin {

@@ -11,35 +11,13 @@
 #include <vector>
 
 #include "config/board_config.hpp"
-#include "selector_debouncer.hpp"
+#include "control/selector_debouncer.hpp"
+#include "platform/gpio/line_source.hpp"
 
 namespace skin {
 
-// Where the lines come from: libgpiod 1.6 (gpiod_v1_backend.cpp), a build without libgpiod, or a
-// test's scripted source. Every call is non-blocking.
-class GpioLineSource {
- public:
-  virtual ~GpioLineSource() = default;
-  // Requests the lines as inputs with both-edge events; false with a one-line reason.
-  virtual bool open(const QualitySwitchWiring& wiring, std::string* error) = 0;
-  // Logical levels now (active-low applied), bit i = lines[i].
-  virtual bool readLevels(unsigned* levels, std::string* error) = 0;
-  // Appends the edges queued since the last call, never waiting for one. false when the lines
-  // are lost (chip removed, read error), with the reason.
-  virtual bool readEvents(std::vector<EdgeEvent>* events, std::string* error) = 0;
-  // What open() resolved, e.g. `gpiochip0 [pinctrl-bcm2711] line 17 "GPIO17"`, one per line.
-  virtual std::vector<std::string> describeLines() const = 0;
-};
-
-// libgpiod 1.6 when the build found it, otherwise a source whose open() says it was built
-// without libgpiod.
-std::unique_ptr<GpioLineSource> makeSystemLineSource();
-
-int64_t monotonicNowNs();
-int64_t realtimeNowNs();
-
-// errno by name ("EBUSY"), for one-line messages.
-const char* errnoName(int err);
+// The lines a board's wiring names, as the platform's line source requests them.
+GpioLineRequest lineRequestFor(const QualitySwitchWiring& wiring);
 
 class QualitySwitch {
  public:
@@ -73,9 +51,8 @@ class QualitySwitch {
   std::vector<EdgeEvent> scratch_;
 };
 
-// For `skinrender gpio-check --board FILE`: opens the board's switch, reads the lines and says,
-// over a few lines, what they read and which preset that selects. Never throws.
-std::string describeSwitchNow(const BoardConfig& board);
+// For `skinrender gpio-check --board FILE`: opens the board's switch through `source`, reads the
+// lines and says, over a few lines, what they read and which preset that selects. Never throws.
 std::string describeSwitchNow(const BoardConfig& board, std::unique_ptr<GpioLineSource> source);
 
 }  // namespace skin

@@ -1,4 +1,4 @@
-#include "render/render_settings.hpp"
+#include "config/render_settings.hpp"
 
 namespace skin {
 

@@ -7,7 +7,7 @@
 #include <functional>
 #include <string>
 
-#include "gl_context.hpp"
+#include "platform/gl_context.hpp"
 #include "render/renderer.hpp"
 #include "scene/default_head.hpp"
 

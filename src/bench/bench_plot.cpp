@@ -1,10 +1,10 @@
-#include "bench_plot.hpp"
+#include "bench/bench_plot.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 
-#include "render/image_io.hpp"
+#include "base/image_io.hpp"
 
 namespace skin {
 namespace {

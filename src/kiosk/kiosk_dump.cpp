@@ -1,4 +1,4 @@
-#include "kiosk_dump.hpp"
+#include "kiosk/kiosk_dump.hpp"
 
 // A private, static copy of stb_image_write (as render/image_io.cpp keeps one): the kiosk needs
 // the in-memory encoder so that a full disk shows up as a failed write().
@@ -10,7 +10,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "kiosk_stats.hpp"
+#include "kiosk/kiosk_stats.hpp"
 
 namespace skin {
 

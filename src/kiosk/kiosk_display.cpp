@@ -1,4 +1,4 @@
-#include "kiosk_display.hpp"
+#include "kiosk/kiosk_display.hpp"
 
 #include <cstdio>
 

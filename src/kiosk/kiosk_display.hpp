@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "gl_context.hpp"
-#include "kms_output.hpp"
+#include "platform/gl_context.hpp"
+#include "platform/kms_output.hpp"
 
 namespace skin {
 

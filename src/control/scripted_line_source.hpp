@@ -10,7 +10,7 @@
 #include <memory>
 #include <string>
 
-#include "quality_switch.hpp"
+#include "platform/gpio/line_source.hpp"
 
 namespace skin {
 

@@ -1,4 +1,4 @@
-#include "render/image_io.hpp"
+#include "base/image_io.hpp"
 
 // Private copy of the implementation: tinygltf's shared library carries its own, and static
 // linkage keeps the two from clashing.

@@ -1,4 +1,4 @@
-#include "bench_sweep.hpp"
+#include "bench/bench_sweep.hpp"
 
 #include <algorithm>
 #include <chrono>

@@ -1,4 +1,4 @@
-#include "kiosk_signals.hpp"
+#include "kiosk/kiosk_signals.hpp"
 
 #include <csignal>
 

@@ -1,5 +1,7 @@
-// `skinrender gpio-check`: the switch as this build reads it (libgpiod, or the build without).
-#include "quality_switch.hpp"
+#include "setup/gpio_check.hpp"
+
+#include "control/quality_switch.hpp"
+#include "platform/gpio/line_source.hpp"
 
 namespace skin {
 
