@@ -27,7 +27,20 @@ find_package(Threads REQUIRED)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
-pkg_check_modules(GPIOD IMPORTED_TARGET libgpiod<2)
+# libgpiod for the GPIO quality switch. 1.6 (Debian 12) and 2.x (Debian 13, libgpiod3) share the
+# header and library name but not the API, so a build links one: AUTO takes the version
+# pkg-config finds, 1 or 2 require that one (platform/gpio/CMakeLists.txt picks the backend).
+set(SKIN_GPIOD_API AUTO CACHE STRING "libgpiod API of the quality switch: AUTO, 1 or 2")
+set_property(CACHE SKIN_GPIOD_API PROPERTY STRINGS AUTO 1 2)
+if(SKIN_GPIOD_API STREQUAL "AUTO")
+  pkg_check_modules(GPIOD IMPORTED_TARGET libgpiod)
+elseif(SKIN_GPIOD_API STREQUAL "1")
+  pkg_check_modules(GPIOD REQUIRED IMPORTED_TARGET libgpiod<2)
+elseif(SKIN_GPIOD_API STREQUAL "2")
+  pkg_check_modules(GPIOD REQUIRED IMPORTED_TARGET libgpiod>=2)
+else()
+  message(FATAL_ERROR "SKIN_GPIOD_API is '${SKIN_GPIOD_API}'; use AUTO, 1 or 2")
+endif()
 pkg_check_modules(DRM IMPORTED_TARGET libdrm)
 pkg_check_modules(GBM IMPORTED_TARGET gbm)
 if(SKIN_WITH_OSMESA)
@@ -153,7 +166,7 @@ endif()
 target_compile_options(skin_kms PRIVATE ${SKIN_WARNINGS})
 
 # GPIO line reading: the interface (skin_gpio_lines, no libgpiod) and the system's source
-# (skin_gpio_system: libgpiod 1.6, or a stub saying the build has none).
+# (skin_gpio_system: libgpiod 1.6 or 2.x, or a stub saying the build has none).
 add_subdirectory(platform/gpio)
 
 # control: the quality switch (wiring -> line request, debounce, preset selection, faults).
@@ -175,6 +188,32 @@ skin_layer(skin_setup src/setup DEPS skin_control skin_gpio_system skin_platform
 # kiosk: the long-running display loop; bench: the speed/accuracy sweep and its plots.
 skin_layer(skin_kiosk src/kiosk DEPS skin_setup skin_render skin_kms nlohmann_json::nlohmann_json)
 skin_layer(skin_bench src/bench DEPS skin_setup skin_render skin_reference)
+
+# Every header compiles on its own with only its layer's include path: it is self-contained, and
+# a wrong-way include in a header that only upper layers include (which their builds would not
+# notice) fails here. One generated one-line source per header, in the normal build only.
+option(SKIN_CHECK_HEADERS "Compile each layer's headers on their own" ON)
+function(skin_check_headers target folder)
+  get_filename_component(parent ${CMAKE_SOURCE_DIR}/${folder} DIRECTORY)
+  file(GLOB_RECURSE headers CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/${folder}/*.hpp)
+  set(sources)
+  foreach(header ${headers})
+    file(RELATIVE_PATH included ${parent} ${header})
+    string(MAKE_C_IDENTIFIER ${included} id)
+    set(source ${CMAKE_BINARY_DIR}/header_checks/${id}.cpp)
+    file(CONFIGURE OUTPUT ${source} CONTENT "#include \"${included}\"\n")
+    list(APPEND sources ${source})
+  endforeach()
+  add_library(${target}_headers OBJECT ${sources})
+  target_link_libraries(${target}_headers PRIVATE ${target})
+  target_compile_options(${target}_headers PRIVATE ${SKIN_WARNINGS})
+endfunction()
+if(SKIN_CHECK_HEADERS AND NOT SKIN_SANITIZE)
+  foreach(layer base gl scene config control passes render reference setup kiosk bench)
+    skin_check_headers(skin_${layer} src/${layer})
+  endforeach()
+  skin_check_headers(skin_kms platform)
+endif()
 
 # --- The command-line tool ------------------------------------------------------------------
 file(GLOB SKIN_APP_SRC CONFIGURE_DEPENDS src/app/*.cpp)

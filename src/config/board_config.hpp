@@ -8,16 +8,10 @@
 #include <string>
 #include <vector>
 
+#include "config/config_error.hpp"
 #include "config/render_settings.hpp"
 
 namespace skin {
-
-// Bad input in a board file or board name. The message is one line: the file, the key path and
-// what was allowed. The app maps it to exit code 2.
-class ConfigError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 enum class EglPlatformPreference { kAuto, kEgl, kOsmesa };
 const char* eglPlatformPreferenceName(EglPlatformPreference p);

@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <set>
 
-#include "config/board_config.hpp"
+#include "config/config_error.hpp"
 
 namespace skin {
 
