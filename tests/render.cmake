@@ -2,6 +2,7 @@
 # real headless context (GL), then the command-line tool.
 skin_add_test(test_blur_kernel SOURCES test_blur_kernel.cpp LIBS skin_render)
 skin_add_test(test_frame_plan SOURCES test_frame_plan.cpp LIBS skin_render)
+skin_add_test(test_view_culling SOURCES test_view_culling.cpp LIBS skin_render)
 skin_add_test(test_shader_log SOURCES test_shader_log.cpp LIBS skin_render)
 skin_add_test(test_platform GL SOURCES test_platform.cpp LIBS skin_render)
 skin_add_test(test_irradiance_pass GL SOURCES test_irradiance_pass.cpp LIBS skin_render)

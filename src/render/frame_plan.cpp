@@ -36,13 +36,15 @@ const char* lodName(LodLevel level) {
   return "?";
 }
 
-double equivalentDistance(double distance_m, double radius_m, double vertical_fov_deg) {
-  constexpr double kReferenceRadius = 0.12;
-  constexpr double kReferenceFovDeg = 30.0;
-  const double t = std::tan(vertical_fov_deg * 0.5 * 3.14159265358979 / 180.0);
-  const double t_ref = std::tan(kReferenceFovDeg * 0.5 * 3.14159265358979 / 180.0);
-  const double projected = radius_m / std::max(distance_m * t, 1e-12);  // fraction of half-height
-  return kReferenceRadius / std::max(projected * t_ref, 1e-12);
+SceneSummary summarizeScene(const Scene& scene) {
+  SceneSummary summary;
+  for (const SceneObject& object : scene.objects) {
+    ++summary.objects;
+    if (object.role == MeshRole::kSkin) ++summary.skin_objects;
+    if (object.role == MeshRole::kHair) ++summary.hair_objects;
+  }
+  for (const auto& light : scene.lights) summary.has_shadow_light |= light.casts_shadow;
+  return summary;
 }
 
 LodLevel selectLod(LodLevel previous, double d, const RenderSettings& s) {

@@ -7,6 +7,8 @@
 #include <vector>
 
 #include "config/render_settings.hpp"
+#include "render/view_culling.hpp"  // equivalentDistance(), the metres of the LOD thresholds
+#include "scene/scene.hpp"
 
 namespace skin {
 
@@ -29,21 +31,17 @@ struct SceneSummary {
   int hair_objects = 0;
   bool has_shadow_light = false;
 };
+SceneSummary summarizeScene(const Scene& scene);
 
 // Distance LOD: full work, fewer blur passes, or reuse of the previous frame's light map.
 enum class LodLevel { kNear = 0, kMedium = 1, kFar = 2 };
 const char* lodName(LodLevel level);
 
 // The LOD for a head whose projected size equals that of the reference head at
-// `equivalent_distance_m`, given the level of the previous frame (hysteresis: a level is left
-// towards the cheaper one only past threshold * (1 + h), and back only inside threshold * (1 - h)).
+// `equivalent_distance_m` (see equivalentDistance()), given the level of the previous frame
+// (hysteresis: a level is left towards the cheaper one only past threshold * (1 + h), and back
+// only inside threshold * (1 - h)).
 LodLevel selectLod(LodLevel previous, double equivalent_distance_m, const RenderSettings& settings);
-
-// How far away a head of radius `radius_m` seen through `vertical_fov_deg` from `distance_m`
-// looks: the distance at which the reference head (radius 0.12 m, 30 degree lens) would have the
-// same projected size. Board LOD thresholds are in these metres, so they mean the same for any
-// head size and lens.
-double equivalentDistance(double distance_m, double radius_m, double vertical_fov_deg);
 
 // What this frame knows about the view, computed by the renderer from the camera.
 struct FrameView {

@@ -13,13 +13,15 @@
 #include "gl/texture.hpp"
 #include "passes/blur_kernel.hpp"
 #include "passes/pass_inputs.hpp"
+#include "passes/shadow_pass.hpp"
 #include "render/frame_plan.hpp"
+#include "render/gpu_scene.hpp"
 #include "render/stage_sink.hpp"
+#include "render/view_culling.hpp"
 #include "scene/scene.hpp"
 
 namespace skin {
 
-class ShadowPass;
 class HairShadowPass;
 class CullPass;
 class IrradiancePass;
@@ -87,22 +89,35 @@ class Renderer {
   double headRadius() const { return head_radius_; }
 
  private:
-  struct GpuObject;
+  // Which of the ping-ponged light maps, or of their stage sums, holds the result so far.
+  struct LightMapSlot {
+    int index = 0;
+    bool stage_sum = false;
+  };
+  void allocateTargets();
   void prepareDraws();
+  // Fills lighting_; the projection of the first shadow caster (identity without one).
+  ShadowProjection fitLights();
   FrameView viewForThisFrame(double* equivalent_distance);
-  double estimateTexelFraction() const;
   void markDilationRing();
   // Per skin draw, the triangles with a vertex that can face the camera: the culled passes
   // rasterize only those (the cull mask still decides per texel).
   void updateFacingTriangles();
+  void runPass(const PlannedPass& pass, bool cull, bool clear_mask_only, LightMapSlot& current);
+  void handStage(StageSink& stages, const PlannedPass& pass, int current) const;
   void dumpStage(StageSink& stages, const std::string& name, const RenderTarget& target,
                  bool light_map) const;
+  const RenderTarget& slotTarget(LightMapSlot slot) const {
+    return slot.stage_sum ? stage_sum_[slot.index] : light_map_[slot.index];
+  }
 
   GlCapabilities caps_;
   RenderSettings settings_;
   Scene scene_;
   SceneSummary summary_;
   FramePlan plan_;
+  PassTimer timer_;  // built before the scene upload, as it always was: it runs a warm-up query
+  GpuScene gpu_scene_;
   LodLevel lod_ = LodLevel::kNear;
   bool light_map_valid_ = false;     // a refresh has completed
   bool light_map_complete_ = false;  // ... and it was not culled (safe to reuse from any view)
@@ -113,13 +128,13 @@ class Renderer {
   glm::dvec3 head_center_{0.0};
   double head_radius_ = 0.1;
 
-  std::vector<std::unique_ptr<GpuObject>> objects_;
   std::vector<MeshDraw> all_draws_;
+  std::vector<MeshPlacement> placements_;  // of all_draws_, for the CPU culling estimates
   std::vector<MeshDraw> skin_draws_;
-  std::vector<std::size_t> skin_objects_;              // scene object of each skin draw
-  std::vector<TriangleSubset> facing_triangles_;       // per skin draw, refilled on culled frames
-  std::vector<std::uint32_t> facing_scratch_indices_;  // kept: no allocation per frame
-  std::vector<char> facing_scratch_vertices_;
+  std::vector<std::size_t> skin_objects_;         // scene object of each skin draw
+  std::vector<TriangleSubset> facing_triangles_;  // per skin draw, refilled on culled frames
+  FacingTriangleSelector facing_selector_;        // kept: no allocation per frame
+  TexelFractionEstimate texel_fraction_;          // the skin's chart triangles
   std::vector<MeshDraw> hair_draws_;
   Lighting lighting_;
   glm::vec3 camera_position_head_{0.0f};
@@ -142,25 +157,11 @@ class Renderer {
   RenderTarget stretch_map_;
   DepthBuffer cull_mask_;                       // shared depth of both light maps
   std::vector<BlurPassKernel> medium_kernels_;  // for the medium LOD's pass count
-  struct UvTriangle {
-    glm::vec3 normal_object;  // face normal
-    glm::vec3 centroid_object;
-    double uv_area;
-    std::size_t object;
-  };
-  std::vector<UvTriangle> uv_triangles_;  // skin triangles, for the texel-fraction estimate
-  double uv_area_total_ = 0.0;
   RenderTarget final_target_;
   std::vector<BlurPassKernel> kernels_;
-  const Texture2D* kernel_size_map_ = nullptr;
   Texture2D preintegrated_lut_;
   glm::vec2 lut_curvature_range_{0.0f, 1.0f};
-  int final_light_map_ = 0;          // which of light_map_ / stage_sum_ the final pass sampled
-  bool final_is_stage_sum_ = false;  // the last refresh blurred: the final pass reads the sum
-  const RenderTarget& finalLightMap() const {
-    return final_is_stage_sum_ ? stage_sum_[final_light_map_] : light_map_[final_light_map_];
-  }
-  PassTimer timer_;
+  LightMapSlot final_light_map_;  // what the final pass of the last refresh sampled
   int frame_ = 0;
   std::vector<std::string> warnings_;
 };
