@@ -7,17 +7,14 @@
 #include <poll.h>
 
 #include <cerrno>
-#include <cstring>
+
+#include "platform/gpio/gpiod_messages.hpp"
 
 namespace skin {
 
 namespace {
 
 constexpr const char* kConsumer = "skinrender";
-
-std::string errnoText(int err) {
-  return std::string(errnoName(err)) + ": " + std::strerror(err);
-}
 
 int requestFlags(const GpioLineRequest& w) {
   int flags = 0;
@@ -50,7 +47,7 @@ class GpiodV1LineSource : public GpioLineSource {
       if (chip_ == nullptr) {
         const int err = errno ? errno : ENOENT;
         *error = "cannot open GPIO chip '" + wiring.chip +
-                 "' (gpiod_chip_open_lookup: " + errnoText(err) + ")" + chipHint(err);
+                 "' (gpiod_chip_open_lookup: " + errnoText(err) + ")" + chipOpenHint(err);
         return false;
       }
     }
@@ -94,11 +91,7 @@ class GpiodV1LineSource : public GpioLineSource {
         }
         if (ready == 0) break;
         if (pfd.revents & (POLLERR | POLLHUP | POLLNVAL)) {
-          *error = lines_[i].label + ": the GPIO chip went away (event fd reports " +
-                   std::string(pfd.revents & POLLNVAL  ? "POLLNVAL"
-                               : pfd.revents & POLLHUP ? "POLLHUP"
-                                                       : "POLLERR") +
-                   "; chip removed while running?)";
+          *error = lines_[i].label + ": " + chipWentAwayText(pfd.revents);
           return false;
         }
         gpiod_line_event buf[16];
@@ -135,15 +128,6 @@ class GpiodV1LineSource : public GpioLineSource {
     int fd = -1;
     std::string label;  // `gpiochip0 [pinctrl-bcm2711] line 17 "GPIO17"`
   };
-
-  static std::string chipHint(int err) {
-    if (err == EACCES || err == EPERM) {
-      return ": permission denied; add the user to the group owning /dev/gpiochip* (often "
-             "'gpio') or install a udev rule";
-    }
-    if (err == ENOENT) return ": no such chip (gpiodetect lists the chips)";
-    return "";
-  }
 
   static std::string describeLine(gpiod_line* line) {
     gpiod_chip* chip = gpiod_line_get_chip(line);
@@ -207,18 +191,9 @@ class GpiodV1LineSource : public GpioLineSource {
   }
 
   static std::string requestHint(int err, gpiod_line* line, const GpioLineRequest& w) {
-    if (err == EBUSY) {
-      const char* holder = gpiod_line_consumer(line);
-      return std::string(": line busy, already requested by ") +
-             (holder != nullptr && *holder ? std::string("'") + holder + "'"
-                                           : std::string("another consumer")) +
-             " (gpioinfo shows it)";
-    }
+    if (err == EBUSY) return lineBusyHint(gpiod_line_consumer(line));
     if (err == EACCES || err == EPERM) return ": permission denied";
-    if (err == EINVAL && w.bias != GpioLineBias::kAsIs) {
-      return ": the kernel rejected the flags; bias needs Linux 5.5 or later, try \"bias\": "
-             "\"as-is\"";
-    }
+    if (err == EINVAL && w.bias != GpioLineBias::kAsIs) return biasRejectedHint();
     return "";
   }
 

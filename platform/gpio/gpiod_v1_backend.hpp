@@ -1,4 +1,4 @@
-// The libgpiod 1.6 line source. Every libgpiod call of skin-es is in gpiod_v1_backend.cpp; the
+// The libgpiod 1.6 line source. Every libgpiod 1.6 call of skin-es is in gpiod_v1_backend.cpp; the
 // tests link that file against a fake of those calls (tests/fakes/fake_gpiod.cpp).
 #pragma once
 

@@ -37,8 +37,9 @@ struct EdgeEvent {
   int64_t timestamp_ns = 0;
 };
 
-// Where the lines come from: libgpiod 1.6 (gpiod_v1_backend.cpp), a build without libgpiod, or
-// a scripted source. Every call is non-blocking.
+// Where the lines come from: libgpiod 1.6 (gpiod_v1_backend.cpp), libgpiod 2.x
+// (gpiod_v2_backend.cpp), a build without libgpiod, or a scripted source. Every call is
+// non-blocking.
 class GpioLineSource {
  public:
   virtual ~GpioLineSource() = default;
@@ -53,9 +54,14 @@ class GpioLineSource {
   virtual std::vector<std::string> describeLines() const = 0;
 };
 
-// libgpiod 1.6 when the build found it, otherwise a source whose open() says it was built
-// without libgpiod.
+// The libgpiod backend the build chose at configure time (1.6 or 2.x, see SKIN_GPIOD_API),
+// otherwise a source whose open() says it was built without libgpiod.
 std::unique_ptr<GpioLineSource> makeSystemLineSource();
+
+// What makeSystemLineSource() reads the lines with, for `gpio-check` and the stats: "libgpiod
+// 1.6.3" / "libgpiod 2.2.4" (the version of the library loaded at run time) or "none (built
+// without libgpiod)".
+const char* gpioBackendName();
 
 int64_t monotonicNowNs();
 int64_t realtimeNowNs();

@@ -10,8 +10,8 @@ class NoGpiodLineSource : public GpioLineSource {
  public:
   bool open(const GpioLineRequest&, std::string* error) override {
     *error =
-        "skinrender was built without libgpiod (libgpiod-dev 1.x not found at configure "
-        "time)";
+        "skinrender was built without libgpiod (no libgpiod 1.x or 2.x found by pkg-config "
+        "at configure time)";
     return false;
   }
   bool readLevels(unsigned*, std::string* error) override { return open({}, error); }
@@ -23,6 +23,10 @@ class NoGpiodLineSource : public GpioLineSource {
 
 std::unique_ptr<GpioLineSource> makeSystemLineSource() {
   return std::make_unique<NoGpiodLineSource>();
+}
+
+const char* gpioBackendName() {
+  return "none (built without libgpiod)";
 }
 
 }  // namespace skin

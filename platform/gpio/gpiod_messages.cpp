@@ -1,0 +1,45 @@
+#include "platform/gpio/gpiod_messages.hpp"
+
+#include <poll.h>
+
+#include <cerrno>
+#include <cstring>
+
+#include "platform/gpio/line_source.hpp"
+
+namespace skin {
+
+std::string errnoText(int err) {
+  return std::string(errnoName(err)) + ": " + std::strerror(err);
+}
+
+std::string chipOpenHint(int err) {
+  if (err == EACCES || err == EPERM) {
+    return ": permission denied; add the user to the group owning /dev/gpiochip* (often "
+           "'gpio') or install a udev rule";
+  }
+  if (err == ENOENT) return ": no such chip (gpiodetect lists the chips)";
+  return "";
+}
+
+std::string lineBusyHint(const char* holder) {
+  return std::string(": line busy, already requested by ") +
+         (holder != nullptr && *holder ? std::string("'") + holder + "'"
+                                       : std::string("another consumer")) +
+         " (gpioinfo shows it)";
+}
+
+std::string biasRejectedHint() {
+  return ": the kernel rejected the flags; bias needs Linux 5.5 or later, try \"bias\": "
+         "\"as-is\"";
+}
+
+std::string chipWentAwayText(short revents) {
+  return std::string("the GPIO chip went away (event fd reports ") +
+         (revents & POLLNVAL  ? "POLLNVAL"
+          : revents & POLLHUP ? "POLLHUP"
+                              : "POLLERR") +
+         "; chip removed while running?)";
+}
+
+}  // namespace skin
