@@ -19,8 +19,8 @@ mkdir -p "$WORK/obj" "$WORK/corpus" "$WORK/seeds" "$WORK/artifacts"
 
 FLAGS="-std=c++17 -g -O1 -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=undefined -I$ROOT/src $(pkg-config --cflags stb)"
 # Every source of the scene library, as CMake's GLOB_RECURSE collects them (the loader is split
-# over src/scene/gltf/).
-SRCS=$(cd "$ROOT/src" && find scene -name '*.cpp' | sort)
+# over src/scene/gltf/), and of the base library below it (image decoding, PNG encoding).
+SRCS=$(cd "$ROOT/src" && find base scene -name '*.cpp' | sort)
 
 OBJS=""
 for s in $SRCS; do

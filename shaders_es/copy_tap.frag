@@ -9,15 +9,7 @@ uniform vec2 u_texel_size;  // 1 / light-map size
 
 out vec4 o_light;
 
-// As poisson_blur.frag: round to the nearest fp16 so a truncating store stays exact.
-vec4 storable(vec4 v) {
-#ifdef LIGHT_MAP_HALF_FLOAT
-  v = min(v, vec4(65504.0));
-  return vec4(unpackHalf2x16(packHalf2x16(v.rg)), unpackHalf2x16(packHalf2x16(v.ba)));
-#else
-  return v;
-#endif
-}
+#include "fp16_store.glsl"
 
 void main() {
   o_light = storable(texture(u_source, gl_FragCoord.xy * u_texel_size));

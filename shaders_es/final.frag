@@ -97,7 +97,7 @@ void main() {
     if (u_shadow_light >= 0) {
       float unshadowed_key = 0.0;
       float unshadowed_others = 0.0;
-      for (int i = 0; i < kMaxLights; ++i) {
+      for (int i = 0; i < MAX_LIGHTS; ++i) {
         if (i >= u_light_count) break;
         float e = luminance(u_light_radiance[i]) * max(dot(n, u_light_direction[i]), 0.0);
         if (i == u_shadow_light) {
@@ -121,7 +121,7 @@ void main() {
       lut_v = clamp((curvature - u_lut_curvature_range.x) /
                         (u_lut_curvature_range.y - u_lut_curvature_range.x), 0.0, 1.0);
     }
-    for (int i = 0; i < kMaxLights; ++i) {
+    for (int i = 0; i < MAX_LIGHTS; ++i) {
       if (i >= u_light_count) break;
       vec3 visibility = (i == u_shadow_light) ? key_visibility : vec3(1.0);
       float n_dot_l = dot(n, u_light_direction[i]);
@@ -133,7 +133,7 @@ void main() {
   }
 
   vec3 specular = vec3(0.0);
-  for (int i = 0; i < kMaxLights; ++i) {
+  for (int i = 0; i < MAX_LIGHTS; ++i) {
     if (i >= u_light_count) break;
     vec3 visibility = (i == u_shadow_light) ? key_visibility : vec3(1.0);
     specular += u_light_radiance[i] * visibility *

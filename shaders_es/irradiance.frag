@@ -19,21 +19,16 @@ in vec4 v_shadow_coord;
 
 out vec4 o_irradiance;
 
+#include "fp16_store.glsl"
+
 void main() {
   vec3 n = shadingNormal(v_normal, v_tangent, v_uv0, false);
   vec3 irradiance = vec3(0.0);
-  for (int i = 0; i < kMaxLights; ++i) {
+  for (int i = 0; i < MAX_LIGHTS; ++i) {
     if (i >= u_light_count) break;
     float n_dot_l = max(dot(n, u_light_direction[i]), 0.0);
     vec3 visibility = (i == u_shadow_light) ? shadowTransmittance(v_shadow_coord) : vec3(1.0);
     irradiance += u_light_radiance[i] * visibility * n_dot_l;
   }
-  vec3 stored = irradiance * u_encode_scale;
-#ifdef LIGHT_MAP_HALF_FLOAT
-  // The largest half float: GLES does not promise that a store saturates rather than writing
-  // +Inf. Rounded to the nearest half first, for drivers that truncate on store (llvmpipe).
-  stored = min(stored, vec3(65504.0));
-  stored = vec3(unpackHalf2x16(packHalf2x16(stored.rg)), unpackHalf2x16(packHalf2x16(stored.bb)).x);
-#endif
-  o_irradiance = vec4(stored, 1.0);
+  o_irradiance = storable(vec4(irradiance * u_encode_scale, 1.0));
 }

@@ -1,10 +1,14 @@
 // Shared by irradiance.frag and final.frag (inlined by cmake/embed_shaders.py): the lights, the
 // shading normal and the shadow caster's visibility through opaque and translucent casters.
-const int kMaxLights = 4;
+// The light arrays' size is kMaxLights (passes/pass_inputs.hpp), injected by the passes as a
+// define so the two cannot drift.
+#ifndef MAX_LIGHTS
+#error MAX_LIGHTS must come from C++ (kMaxLights in passes/pass_inputs.hpp) as a define
+#endif
 
 uniform int u_light_count;
-uniform vec3 u_light_direction[kMaxLights];  // head frame, towards the light, unit length
-uniform vec3 u_light_radiance[kMaxLights];   // colour * intensity, linear
+uniform vec3 u_light_direction[MAX_LIGHTS];  // head frame, towards the light, unit length
+uniform vec3 u_light_radiance[MAX_LIGHTS];   // colour * intensity, linear
 uniform int u_shadow_light;                  // index of the shadow caster, -1 for none
 uniform highp sampler2DShadow u_shadow_map;
 uniform bool u_has_hair_shadow;

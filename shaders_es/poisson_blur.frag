@@ -12,7 +12,10 @@
 // (the first pass starts it from its own input, stage 0).
 precision highp float;
 
-const int kMaxTaps = 33;
+// The tap arrays' size is PoissonBlurPass::kMaxTaps, injected by the pass as a define.
+#ifndef MAX_TAPS
+#error MAX_TAPS must come from C++ (PoissonBlurPass kMaxTaps) as a define
+#endif
 
 uniform highp sampler2D u_source;
 uniform mediump sampler2D u_stretch;  // r, g: encoded mm per texel along u, v; a: chart coverage
@@ -21,8 +24,8 @@ uniform mediump sampler2D u_kernel_size;  // r: 8-bit multiplier, 128 = 1x
 uniform float u_constant_multiplier;
 
 uniform int u_tap_count;
-uniform vec2 u_taps[kMaxTaps];          // unit-disc offsets, tap 0 is the centre
-uniform vec3 u_tap_weights[kMaxTaps];   // per-channel weights (RGB scatter differently)
+uniform vec2 u_taps[MAX_TAPS];          // unit-disc offsets, tap 0 is the centre
+uniform vec3 u_tap_weights[MAX_TAPS];   // per-channel weights (RGB scatter differently)
 uniform float u_radius_mm;
 uniform vec2 u_texel_size;              // 1 / light-map size
 uniform vec2 u_radius_mm_texel_size;    // u_radius_mm * u_texel_size: one uniform, no overflow
@@ -39,17 +42,7 @@ uniform vec3 u_stage_weight;         // weight of this pass's result
 layout(location = 0) out vec4 o_light;
 layout(location = 1) out vec4 o_sum;
 
-// Some drivers (llvmpipe among them) truncate when storing to a half-float target, so a value
-// a rounding error below an fp16 number loses a whole fp16 step per pass and a constant light
-// map darkens over many passes. Rounding to the nearest fp16 here makes the store exact.
-vec4 storable(vec4 v) {
-#ifdef LIGHT_MAP_HALF_FLOAT
-  v = min(v, vec4(65504.0));  // no +Inf, whatever the driver does on overflow
-  return vec4(unpackHalf2x16(packHalf2x16(v.rg)), unpackHalf2x16(packHalf2x16(v.ba)));
-#else
-  return v;
-#endif
-}
+#include "fp16_store.glsl"
 
 vec4 dilated(ivec2 texel) {
   ivec2 size = textureSize(u_source, 0);
@@ -89,7 +82,7 @@ vec4 blurred(ivec2 texel, vec4 centre, vec4 stretch) {
 
   vec3 sum = vec3(0.0);
   vec3 weight = vec3(0.0);
-  for (int i = 0; i < kMaxTaps; ++i) {
+  for (int i = 0; i < MAX_TAPS; ++i) {
     if (i >= u_tap_count) break;
     vec4 s = texture(u_source, uv + u_taps[i] * uv_per_unit);
     sum += u_tap_weights[i] * s.rgb;

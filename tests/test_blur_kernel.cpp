@@ -11,7 +11,7 @@ namespace {
 
 TEST(SkinProfile, EachChannelsWeightsSumToOne) {
   glm::dvec3 sum(0.0);
-  for (const auto& g : skinProfile()) sum += g.weight;
+  for (const auto& g : skinProfileGaussians()) sum += g.weight;
   EXPECT_NEAR(sum.r, 1.0, 1e-9);
   EXPECT_NEAR(sum.g, 1.0, 1e-9);
   EXPECT_NEAR(sum.b, 1.0, 1e-9);

@@ -12,19 +12,11 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <nlohmann/json.hpp>
 
+#include "base/image_io.hpp"
 #include "scene/default_head.hpp"
 #include "scene/gltf_loader.hpp"
 #include "scene/gltf_writer.hpp"
 #include "scene/mesh_tools.hpp"
-
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wunused-function"
-#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
-#define STB_IMAGE_WRITE_STATIC
-#define STB_IMAGE_WRITE_IMPLEMENTATION
-#define STBI_WRITE_NO_STDIO
-#include <stb_image_write.h>
-#pragma GCC diagnostic pop
 
 namespace skin {
 namespace {
@@ -47,15 +39,7 @@ std::string base64(const std::vector<std::uint8_t>& in) {
 }
 
 std::vector<std::uint8_t> png(int w, int h, int comp, const std::vector<std::uint8_t>& px) {
-  std::vector<std::uint8_t> out;
-  stbi_write_png_to_func(
-      [](void* ctx, void* data, int size) {
-        auto* o = static_cast<std::vector<std::uint8_t>*>(ctx);
-        o->insert(o->end(), static_cast<std::uint8_t*>(data),
-                  static_cast<std::uint8_t*>(data) + size);
-      },
-      &out, w, h, comp, px.data(), w * comp);
-  return out;
+  return encodePng(w, h, comp, px);
 }
 
 // A glTF document under construction: one buffer, views and accessors appended to it.

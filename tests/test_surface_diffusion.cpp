@@ -4,9 +4,9 @@
 
 #include <cmath>
 
-#include "reference/skin_profile.hpp"
 #include "reference/surface_diffusion.hpp"
 #include "reference_test_scenes.hpp"
+#include "scene/skin_profile.hpp"
 
 namespace skin {
 namespace {
@@ -31,7 +31,7 @@ std::vector<DiffusionSample> sampleMesh(const Mesh& mesh, double scale_to_mm, do
 
 TEST(SkinProfile, WeightsOfEachChannelSumToOne) {
   glm::dvec3 sum(0.0);
-  for (const ProfileGaussian& g : skinProfileGaussians()) sum += g.weight;
+  for (const SkinProfileGaussian& g : skinProfileGaussians()) sum += g.weight;
   EXPECT_NEAR(sum.r, 1.0, 1e-12);
   EXPECT_NEAR(sum.g, 1.0, 1e-12);
   EXPECT_NEAR(sum.b, 1.0, 1e-12);

@@ -1,11 +1,50 @@
-// PNG output (stb_image_write, from Debian's libstb) and conversions for looking at stages.
+// Image files, the one place stb is compiled (Debian's libstb, with internal linkage so that
+// tinygltf's shared library, which carries its own, cannot clash with it): PNG encoding and
+// writing, PNG/JPEG decoding (the two formats glTF 2.0 allows), and conversions for looking at
+// stages.
 #pragma once
 
+#include <algorithm>
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
 
+#include "base/tone_map.hpp"
+
 namespace skin {
+
+// 8 bits per channel, row 0 at the top, channels interleaved.
+struct DecodedImage {
+  int width = 0;
+  int height = 0;
+  int channels = 0;  // 1..4
+  std::vector<std::uint8_t> pixels;
+};
+
+struct ImageHeader {
+  int width = 0;
+  int height = 0;
+  int channels = 0;  // as stored in the file
+};
+
+// Reads a PNG or JPEG header only, so a caller can refuse an image by its size before it is
+// allocated. false with stb's reason in *why.
+bool readPngOrJpegHeader(const std::uint8_t* bytes, std::size_t size, ImageHeader* header,
+                         std::string* why);
+
+// Decodes a PNG or JPEG at 8 bits per channel: `channels` 0 keeps the file's channel count, 1..4
+// converts to that many. false with stb's reason in *why.
+bool decodePngOrJpeg(const std::uint8_t* bytes, std::size_t size, int channels, DecodedImage* out,
+                     std::string* why);
+
+// Reads and decodes a PNG or JPEG file (see decodePngOrJpeg); false with the reason in *why.
+bool readPngOrJpegFile(const std::string& path, int channels, DecodedImage* out, std::string* why);
+
+// An 8-bit PNG of `pixels` (row 0 at the top) in memory; empty when the sizes do not match the
+// pixels or stb cannot encode (out of memory).
+std::vector<std::uint8_t> encodePng(int width, int height, int channels,
+                                    const std::vector<std::uint8_t>& pixels);
 
 // Writes an 8-bit PNG, row 0 at the top; throws std::runtime_error naming the file. Writes to
 // a temporary name and renames, so a reader never sees a half-written image.
@@ -27,10 +66,5 @@ std::vector<T> flipRows(const std::vector<T>& pixels, int width, int height, int
   }
   return out;
 }
-
-// The final pass's tone map and sRGB encode, on the CPU (tests and reference images).
-float toneMap(float linear);
-float srgbEncode(float linear);
-float srgbDecode(float encoded);
 
 }  // namespace skin

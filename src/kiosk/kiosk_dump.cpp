@@ -1,32 +1,25 @@
 #include "kiosk/kiosk_dump.hpp"
 
-// A private, static copy of stb_image_write (as render/image_io.cpp keeps one): the kiosk needs
-// the in-memory encoder so that a full disk shows up as a failed write().
-#define STB_IMAGE_WRITE_STATIC
-#define STB_IMAGE_WRITE_IMPLEMENTATION
-#include <stb_image_write.h>
-
 #include <cstdio>
-#include <cstdlib>
 #include <string>
 
-#include "kiosk/kiosk_stats.hpp"
+#include "base/atomic_file.hpp"
+#include "base/image_io.hpp"
 
 namespace skin {
 
 bool writePngAtomically(const std::string& path, int width, int height,
                         const std::vector<std::uint8_t>& rgba, std::string* error) {
-  int length = 0;
-  unsigned char* png = stbi_write_png_to_mem(rgba.data(), width * 4, width, height, 4, &length);
-  if (png == nullptr) {
+  // Encoded in memory, so that a full disk shows up as a failed write() of the atomic write.
+  const std::vector<std::uint8_t> png = encodePng(width, height, 4, rgba);
+  if (png.empty()) {
     *error = path + ": PNG encoding failed (out of memory)";
     return false;
   }
-  const bool ok = writeFileAtomically(
-      path, std::string(reinterpret_cast<const char*>(png), static_cast<std::size_t>(length)),
-      error);
-  STBIW_FREE(png);
-  return ok;
+  const AtomicWriteResult written =
+      writeBytesAtomically(path, png.data(), png.size(), path + ".tmp");
+  if (!written.ok()) *error = written.message(path);
+  return written.ok();
 }
 
 FrameDumper::FrameDumper(std::string dir, int keep) : dir_(std::move(dir)), keep_(keep) {}

@@ -8,24 +8,6 @@
 
 namespace skin {
 
-const std::array<SkinProfileGaussian, 6>& skinProfile() {
-  static const std::array<SkinProfileGaussian, 6> profile = {{
-      {0.0064, {0.233, 0.455, 0.649}},
-      {0.0484, {0.100, 0.336, 0.344}},
-      {0.187, {0.118, 0.198, 0.0}},
-      {0.567, {0.113, 0.007, 0.007}},
-      {1.99, {0.358, 0.004, 0.0}},
-      {7.41, {0.078, 0.0, 0.0}},
-  }};
-  return profile;
-}
-
-glm::dvec3 skinProfileVariance() {
-  glm::dvec3 variance(0.0);
-  for (const auto& g : skinProfile()) variance += g.weight * g.variance_mm2;
-  return variance;
-}
-
 std::vector<glm::vec2> poissonDiscTaps(int count, std::uint32_t seed) {
   std::vector<glm::vec2> taps{{0.0f, 0.0f}};
   std::mt19937 rng(seed);
@@ -119,7 +101,7 @@ constexpr double kDeltaVarianceMm2 = 0.01;
 
 double profileEncircledEnergy(int channel, double r_mm) {
   double e = 0.0;
-  for (const auto& g : skinProfile()) {
+  for (const auto& g : skinProfileGaussians()) {
     const double v = g.variance_mm2 <= kDeltaVarianceMm2 ? 0.0 : g.variance_mm2;
     e += g.weight[channel] * (r_mm == 0.0 && v > 0.0 ? 0.0 : encircledEnergy(v, r_mm));
   }

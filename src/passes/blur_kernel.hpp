@@ -1,24 +1,15 @@
-// The numbers behind the Poisson-disc blur (paper step 3): the tap pattern, the skin
-// diffusion profile it approximates, and the per-pass radii and weights fitted to it.
+// The numbers behind the Poisson-disc blur (paper step 3): the tap pattern and the per-pass
+// radii and weights fitted to the skin diffusion profile (scene/skin_profile.hpp).
 #pragma once
 
-#include <array>
 #include <cstdint>
 #include <vector>
 
 #include <glm/glm.hpp>
 
-namespace skin {
+#include "scene/skin_profile.hpp"
 
-// d'Eon & Luebke's six-Gaussian fit of the skin diffusion profile (GPU Gems 3, ch. 14):
-// variance per axis in mm^2 and RGB weight of each Gaussian; each channel's weights sum to 1.
-struct SkinProfileGaussian {
-  double variance_mm2;
-  glm::dvec3 weight;
-};
-const std::array<SkinProfileGaussian, 6>& skinProfile();
-// Variance per axis of the whole profile, per channel: sum of weight * variance.
-glm::dvec3 skinProfileVariance();
+namespace skin {
 
 // `count` taps in the unit disc: tap 0 is the centre, the rest a best-candidate (Mitchell)
 // Poisson-disc pattern, deterministic for a seed, scaled so the farthest tap lies on the rim.

@@ -3,9 +3,7 @@
 namespace skin {
 
 CopyPass::CopyPass(bool half_float_target)
-    : program_("fullscreen.vert", "copy_tap.frag",
-               half_float_target ? std::vector<std::string>{"LIGHT_MAP_HALF_FLOAT 1"}
-                                 : std::vector<std::string>{}),
+    : program_("fullscreen.vert", "copy_tap.frag", lightMapStoreDefines(half_float_target)),
       empty_vertex_array_(genVertexArray()) {}
 
 void CopyPass::run(const RenderTarget& source, const RenderTarget& target) const {

@@ -1,20 +1,11 @@
 #include "passes/final_pass.hpp"
 
+#include "base/tone_map.hpp"
 #include "passes/pass_support.hpp"
 
-#include <cmath>
-
 namespace skin {
-namespace {
 
-float srgbEncode(float c) {
-  c = std::fmax(0.0f, std::fmin(1.0f, c));
-  return c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
-}
-
-}  // namespace
-
-FinalPass::FinalPass() : program_("final.vert", "final.frag") {}
+FinalPass::FinalPass() : program_("final.vert", "final.frag", {maxLightsDefine()}) {}
 
 void FinalPass::run(const RenderTarget& target, const std::vector<MeshDraw>& objects,
                     const Lighting& lighting, const FinalInputs& inputs) const {

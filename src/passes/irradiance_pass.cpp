@@ -6,8 +6,7 @@ namespace skin {
 
 IrradiancePass::IrradiancePass(bool half_float_target)
     : program_("texture_space.vert", "irradiance.frag",
-               half_float_target ? std::vector<std::string>{"LIGHT_MAP_HALF_FLOAT 1"}
-                                 : std::vector<std::string>{}) {}
+               lightMapStoreDefines(half_float_target, {maxLightsDefine()})) {}
 
 void IrradiancePass::run(const RenderTarget& light_map, const std::vector<MeshDraw>& skin,
                          const Lighting& lighting, float encode_scale, bool cull_mask) const {

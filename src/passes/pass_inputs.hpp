@@ -3,6 +3,7 @@
 // orientation, origin at the head's centre), so the GPU never sees large world coordinates.
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -13,7 +14,21 @@
 
 namespace skin {
 
+// The most lights a frame shades. GLSL sizes its light arrays by MAX_LIGHTS (lighting.glsl),
+// which the passes define from this constant (maxLightsDefine()), so the two cannot drift: a
+// program built without the define fails to compile.
 inline constexpr int kMaxLights = 4;
+inline std::string maxLightsDefine() {
+  return "MAX_LIGHTS " + std::to_string(kMaxLights);
+}
+
+// The defines of a pass that writes the light map: `defines` plus LIGHT_MAP_HALF_FLOAT when the
+// light map is RGBA16F (fp16_store.glsl then rounds every store to the nearest half).
+inline std::vector<std::string> lightMapStoreDefines(bool half_float_target,
+                                                     std::vector<std::string> defines = {}) {
+  if (half_float_target) defines.push_back("LIGHT_MAP_HALF_FLOAT 1");
+  return defines;
+}
 
 // Fixed texture units: GL forbids two sampler types on one unit, so every sampler of every
 // program has a unit of its own.

@@ -8,8 +8,7 @@ namespace skin {
 
 PoissonBlurPass::PoissonBlurPass(bool half_float_target)
     : program_("fullscreen.vert", "poisson_blur.frag",
-               half_float_target ? std::vector<std::string>{"LIGHT_MAP_HALF_FLOAT 1"}
-                                 : std::vector<std::string>{}),
+               lightMapStoreDefines(half_float_target, {maxTapsDefine()})),
       empty_vertex_array_(genVertexArray()) {}
 
 void PoissonBlurPass::run(const RenderTarget& source, const RenderTarget& target,

@@ -2,6 +2,8 @@
 // the stretch map; the first pass also dilates across chart borders.
 #pragma once
 
+#include <string>
+
 #include "gl/program.hpp"
 #include "passes/blur_kernel.hpp"
 #include "passes/pass_inputs.hpp"
@@ -16,7 +18,9 @@ struct BlurInputs {
 
 class PoissonBlurPass {
  public:
-  static constexpr int kMaxTaps = 33;  // centre + 32, as in poisson_blur.frag
+  // Centre + 32. poisson_blur.frag sizes its tap arrays by MAX_TAPS, defined from this.
+  static constexpr int kMaxTaps = 33;
+  static std::string maxTapsDefine() { return "MAX_TAPS " + std::to_string(kMaxTaps); }
 
   // `half_float_target`: the light maps are RGBA16F (the shader then rounds before storing).
   explicit PoissonBlurPass(bool half_float_target);

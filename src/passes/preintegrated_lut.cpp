@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "passes/blur_kernel.hpp"
+#include "scene/skin_profile.hpp"
 
 namespace skin {
 namespace {
@@ -22,7 +22,7 @@ glm::dvec3 preintegratedDiffuse(double n_dot_l, double radius_mm, int steps_per_
   const int n = std::max(2, steps_per_gaussian + (steps_per_gaussian & 1));  // Simpson: even
   glm::dvec3 lit(0.0);
   glm::dvec3 total(0.0);
-  for (const SkinProfileGaussian& g : skinProfile()) {
+  for (const SkinProfileGaussian& g : skinProfileGaussians()) {
     // The part of the ring this Gaussian reaches: chord 2r·sin(|x|/2) up to the cutoff.
     const double reach_mm = kCutoffSigmas * std::sqrt(g.variance_mm2);
     const double x_max =
@@ -33,8 +33,7 @@ glm::dvec3 preintegratedDiffuse(double n_dot_l, double radius_mm, int steps_per_
     for (int k = 0; k <= n; ++k) {
       const double x = -x_max + k * h;
       const double chord_mm = 2.0 * radius_mm * std::sin(0.5 * x);
-      const double profile =
-          std::exp(-chord_mm * chord_mm / (2.0 * g.variance_mm2)) / (2.0 * kPi * g.variance_mm2);
+      const double profile = gaussian2d(g.variance_mm2, chord_mm);
       const double simpson = (k == 0 || k == n) ? 1.0 : (k % 2 ? 4.0 : 2.0);
       lit_sum += simpson * std::max(std::cos(theta + x), 0.0) * profile;
       total_sum += simpson * profile;

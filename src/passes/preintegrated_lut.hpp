@@ -1,8 +1,8 @@
 // Penner & Borshukov's pre-integrated skin diffusion (GPU Pro 2, 2011): the skin profile
 // integrated once, on the CPU, around a ring of radius r lit from angle θ, so a shader can look
 // diffuse scattering up by (N·L, curvature 1/r) instead of blurring a light map. Built from the
-// same six Gaussians as the Poisson blur (skinProfile() in blur_kernel.hpp), so the two
-// techniques differ only in how they apply the profile.
+// same six Gaussians as the Poisson blur (skinProfileGaussians() in scene/skin_profile.hpp), so
+// the two techniques differ only in how they apply the profile.
 //
 //   D(θ, r) = ∫_{−π}^{π} max(cos(θ + x), 0) · R(2r·sin(x/2)) dx / ∫_{−π}^{π} R(2r·sin(x/2)) dx
 //

@@ -2,11 +2,12 @@
 
 #include <unistd.h>
 
-#include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+
+#include "base/atomic_file.hpp"
 
 namespace skin {
 namespace {
@@ -76,35 +77,32 @@ std::string storeCachedReference(const std::string& path, const ReferenceImage& 
   if (ec)
     return "reference cache: create_directories " + target.parent_path().string() + ": " +
            ec.message();
+  Header h{};
+  std::memcpy(h.magic, kMagic, sizeof(kMagic));
+  h.key = image.key;
+  h.width = image.width;
+  h.height = image.height;
+  h.surface_samples = image.surface_samples;
+  h.compute_seconds = image.compute_seconds;
+  std::string bytes(reinterpret_cast<const char*>(&h), sizeof(h));
+  bytes.append(reinterpret_cast<const char*>(image.linear_rgb.data()),
+               image.linear_rgb.size() * sizeof(float));
+  bytes.append(reinterpret_cast<const char*>(image.srgb_rgba.data()), image.srgb_rgba.size());
+  bytes.append(reinterpret_cast<const char*>(image.mask.data()), image.mask.size());
+  // The temporary is named per process: parallel test runs may fill the same cache entry.
   const std::string temp = path + ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-    if (!out) return "reference cache: open " + temp + ": " + std::strerror(errno);
-    Header h{};
-    std::memcpy(h.magic, kMagic, sizeof(kMagic));
-    h.key = image.key;
-    h.width = image.width;
-    h.height = image.height;
-    h.surface_samples = image.surface_samples;
-    h.compute_seconds = image.compute_seconds;
-    out.write(reinterpret_cast<const char*>(&h), sizeof(h));
-    out.write(reinterpret_cast<const char*>(image.linear_rgb.data()),
-              static_cast<std::streamsize>(image.linear_rgb.size() * sizeof(float)));
-    out.write(reinterpret_cast<const char*>(image.srgb_rgba.data()),
-              static_cast<std::streamsize>(image.srgb_rgba.size()));
-    out.write(reinterpret_cast<const char*>(image.mask.data()),
-              static_cast<std::streamsize>(image.mask.size()));
-    out.flush();
-    if (!out) {
-      std::filesystem::remove(temp, ec);
-      return "reference cache: write " + temp + ": " + std::strerror(errno);
-    }
-  }
-  std::filesystem::rename(temp, target, ec);
-  if (ec) {
-    std::error_code ignored;
-    std::filesystem::remove(temp, ignored);
-    return "reference cache: rename " + temp + " to " + path + ": " + ec.message();
+  const AtomicWriteResult written = writeBytesAtomically(path, bytes.data(), bytes.size(), temp);
+  const std::string why = std::strerror(written.error_number);
+  switch (written.failed_step) {
+    case AtomicWriteResult::Step::kNone:
+      return {};
+    case AtomicWriteResult::Step::kOpen:
+      return "reference cache: open " + temp + ": " + why;
+    case AtomicWriteResult::Step::kWrite:
+    case AtomicWriteResult::Step::kClose:
+      return "reference cache: write " + temp + ": " + why;
+    case AtomicWriteResult::Step::kRename:
+      return "reference cache: rename " + temp + " to " + path + ": " + why;
   }
   return {};
 }

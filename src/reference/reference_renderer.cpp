@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "base/tone_map.hpp"
 #include "reference/reference_cache.hpp"
 #include "reference/reference_scene.hpp"
 #include "reference/reference_shading.hpp"
@@ -53,7 +54,7 @@ class LinearTexture {
     Level base{image.width, image.height, {}};
     base.texels.resize(static_cast<std::size_t>(base.width) * base.height);
     double decode[256];
-    for (int i = 0; i < 256; ++i) decode[i] = srgb ? rs::srgbDecode(i / 255.0) : i / 255.0;
+    for (int i = 0; i < 256; ++i) decode[i] = srgb ? srgbDecode(i / 255.0) : i / 255.0;
     for (int y = 0; y < base.height; ++y) {
       for (int x = 0; x < base.width; ++x) {
         glm::dvec3 c;
@@ -418,7 +419,7 @@ ReferenceImage renderReference(const Scene& scene, const ReferenceOptions& optio
     for (int c = 0; c < 3; ++c) {
       image.linear_rgb[3 * i + c] = static_cast<float>(color[c]);
       // The background is the clear colour: sRGB-encoded, not tone mapped.
-      display[c] = rs::srgbEncode(tone_mapped ? rs::toneMap(color[c]) : color[c]);
+      display[c] = srgbEncode(tone_mapped ? toneMap(color[c]) : color[c]);
     }
     // Hair in front, blended over back to front on the encoded colour, as the final pass
     // blends its cards into the 8-bit image. Pixels it covers are not skin to measure.
@@ -437,7 +438,7 @@ ReferenceImage renderReference(const Scene& scene, const ReferenceOptions& optio
                               specularOfAllLights(n, v, s.roughness, s.specular_intensity, e);
       const double alpha = std::clamp(it->color.a, 0.0, 1.0);
       for (int c = 0; c < 3; ++c) {
-        const double encoded = rs::srgbEncode(rs::toneMap(hair[c] * exposure));
+        const double encoded = srgbEncode(toneMap(hair[c] * exposure));
         display[c] = alpha * encoded + (1.0 - alpha) * display[c];
       }
       transmitted *= 1.0 - alpha;

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "reference/reference_shading.hpp"
+#include "base/tone_map.hpp"
 
 namespace skin {
 namespace {
@@ -142,7 +142,7 @@ glm::dvec4 ReferenceScene::baseColor(const SurfaceHit& hit) const {
       glm::dvec4 t;
       for (int k = 0; k < 3; ++k) {
         const double v = image.at(tx, ty, image.channels >= 3 ? k : 0) / 255.0;
-        t[k] = reference_shading::srgbDecode(v);
+        t[k] = srgbDecode(v);
       }
       t.a = image.channels == 4 || image.channels == 2
                 ? image.at(tx, ty, image.channels - 1) / 255.0

@@ -1,5 +1,6 @@
 // The final pass's shading terms (shaders_es/final.frag) in double precision, so the reference
-// differs from the GPU image only in how light diffuses under the skin.
+// differs from the GPU image only in how light diffuses under the skin. Its tone map and sRGB
+// encoding are base/tone_map.hpp's, shared with every other CPU image.
 #pragma once
 
 #include <algorithm>
@@ -33,21 +34,6 @@ inline double kelemenSzirmayKalos(const glm::dvec3& n, const glm::dvec3& l, cons
   const double base = 1.0 - std::max(glm::dot(v, h_unit), 0.0);
   const double fresnel = kSkinF0 + (1.0 - kSkinF0) * std::pow(base, 5.0);
   return n_dot_l * rho_s * std::max(beckmann(n_dot_h, m) * fresnel / hh, 0.0);
-}
-
-// Identity up to 0.8, then an exponential shoulder towards 1.
-inline double toneMap(double x) {
-  const double over = std::max(x - 0.8, 0.0);
-  return std::min(x, 0.8) + 0.2 * (1.0 - std::exp(-over / 0.2));
-}
-
-inline double srgbEncode(double c) {
-  c = std::clamp(c, 0.0, 1.0);
-  return c < 0.0031308 ? c * 12.92 : 1.055 * std::pow(c, 1.0 / 2.4) - 0.055;
-}
-
-inline double srgbDecode(double c) {
-  return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
 }
 
 // What an RGBA8 render target stores for a value in [0, 1].

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numeric>
 
-#include "reference/skin_profile.hpp"
+#include "scene/skin_profile.hpp"
 
 namespace skin {
 namespace {
@@ -41,7 +41,7 @@ void placeTriangleSamples(const glm::dvec3& a, const glm::dvec3& b, const glm::d
 SurfaceDiffusion::SurfaceDiffusion(const std::vector<DiffusionSample>& samples,
                                    const DiffusionOptions& options) {
   double max_cutoff = 0.0;
-  for (const ProfileGaussian& g : skinProfileGaussians()) {
+  for (const SkinProfileGaussian& g : skinProfileGaussians()) {
     if (g.variance_mm2 <= options.delta_variance_mm2) {
       delta_weight_ += g.weight;
       continue;

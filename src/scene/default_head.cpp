@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "base/tone_map.hpp"
+
 namespace skin {
 namespace {
 
@@ -68,11 +70,6 @@ glm::vec3 surfaceNormal(const glm::vec3& d) {
 
 std::uint8_t toByte(float v) {
   return static_cast<std::uint8_t>(std::clamp(v, 0.0f, 1.0f) * 255.0f + 0.5f);
-}
-
-float linearToSrgb(float c) {
-  c = std::clamp(c, 0.0f, 1.0f);
-  return c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
 }
 
 // Inverse of the atlas layout: the chart a UV falls on and its face coordinates. UVs in a
@@ -156,9 +153,9 @@ SceneObject makeHairFringe() {
                           smoothstep(0.0f, 0.06f, t) * smoothstep(0.0f, 0.1f, u) *
                           smoothstep(1.0f, 0.9f, u);
       std::uint8_t* p = &strands.pixels[(static_cast<std::size_t>(y) * strands.width + x) * 4];
-      p[0] = toByte(linearToSrgb(0.09f));
-      p[1] = toByte(linearToSrgb(0.05f));
-      p[2] = toByte(linearToSrgb(0.03f));
+      p[0] = toByte(srgbEncode(0.09f));
+      p[1] = toByte(srgbEncode(0.05f));
+      p[2] = toByte(srgbEncode(0.03f));
       p[3] = toByte(alpha * 0.9f);
     }
   }
@@ -298,9 +295,9 @@ Scene makeDefaultHeadScene(const DefaultHeadOptions& options) {
         linear *= 1.0f + pores;
       }
       std::uint8_t* p = &albedo.pixels[(static_cast<std::size_t>(y) * albedo.width + x) * 4];
-      p[0] = toByte(linearToSrgb(linear.r));
-      p[1] = toByte(linearToSrgb(linear.g));
-      p[2] = toByte(linearToSrgb(linear.b));
+      p[0] = toByte(srgbEncode(linear.r));
+      p[1] = toByte(srgbEncode(linear.g));
+      p[2] = toByte(srgbEncode(linear.b));
       p[3] = 255;
     }
   }

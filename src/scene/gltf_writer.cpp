@@ -12,16 +12,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
-// Private stb_image_write, as in gltf_loader.cpp: tinygltf's shared library keeps its own.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wunused-function"
-#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
-#pragma GCC diagnostic ignored "-Wsign-compare"
-#define STB_IMAGE_WRITE_STATIC
-#define STB_IMAGE_WRITE_IMPLEMENTATION
-#define STBI_WRITE_NO_STDIO
-#include <stb_image_write.h>
-#pragma GCC diagnostic pop
+#include "base/image_io.hpp"
 
 namespace skin {
 namespace {
@@ -109,14 +100,9 @@ class GlbBuilder {
                                std::to_string(img.width) + "x" + std::to_string(img.height) + "x" +
                                std::to_string(img.channels) + ")");
     }
-    std::vector<std::uint8_t> png;
-    const auto sink = [](void* ctx, void* data, int size) {
-      auto* out = static_cast<std::vector<std::uint8_t>*>(ctx);
-      const auto* p = static_cast<const std::uint8_t*>(data);
-      out->insert(out->end(), p, p + size);
-    };
-    if (!stbi_write_png_to_func(sink, &png, img.width, img.height, img.channels, img.pixels.data(),
-                                img.width * img.channels)) {
+    const std::vector<std::uint8_t> png =
+        encodePng(img.width, img.height, img.channels, img.pixels);
+    if (png.empty()) {
       throw std::runtime_error("glb: PNG encoding of a " + std::to_string(img.width) + "x" +
                                std::to_string(img.height) + " image failed");
     }

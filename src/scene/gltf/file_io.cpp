@@ -8,7 +8,7 @@
 #include <sstream>
 #include <utility>
 
-#include "scene/gltf/image_decode.hpp"
+#include "base/image_io.hpp"
 
 namespace skin::gltf {
 
@@ -65,18 +65,17 @@ bool fsWriteWholeFile(std::string* err, const std::string&, const std::vector<un
 bool decodeImage(tinygltf::Image* image, const int image_idx, std::string* err, std::string*, int,
                  int, const unsigned char* bytes, int size, void* user) {
   const auto* ctx = static_cast<const CallbackContext*>(user);
-  int w = 0, h = 0, comp = 0;
   if (size <= 0 || !pngChunksFit(bytes, static_cast<std::size_t>(size))) {
     if (err) *err += "image " + std::to_string(image_idx) + ": truncated or corrupt PNG\n";
     return false;
   }
-  if (!stbImageInfo(bytes, size, &w, &h, &comp)) {
-    if (err) {
-      *err += "image " + std::to_string(image_idx) + ": cannot decode (" + stbImageFailureReason() +
-              ")\n";
-    }
+  ImageHeader header;
+  std::string why;
+  if (!readPngOrJpegHeader(bytes, static_cast<std::size_t>(size), &header, &why)) {
+    if (err) *err += "image " + std::to_string(image_idx) + ": cannot decode (" + why + ")\n";
     return false;
   }
+  const int w = header.width, h = header.height;
   if (w <= 0 || h <= 0 ||
       static_cast<std::uint64_t>(w) * static_cast<std::uint64_t>(h) > ctx->max_image_pixels) {
     if (err) {
@@ -86,12 +85,9 @@ bool decodeImage(tinygltf::Image* image, const int image_idx, std::string* err, 
     }
     return false;
   }
-  Image decoded;
-  if (!stbImageDecode(bytes, size, &decoded)) {
-    if (err) {
-      *err += "image " + std::to_string(image_idx) + ": cannot decode (" + stbImageFailureReason() +
-              ")\n";
-    }
+  DecodedImage decoded;
+  if (!decodePngOrJpeg(bytes, static_cast<std::size_t>(size), 0, &decoded, &why)) {
+    if (err) *err += "image " + std::to_string(image_idx) + ": cannot decode (" + why + ")\n";
     return false;
   }
   image->width = decoded.width;

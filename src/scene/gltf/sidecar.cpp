@@ -7,8 +7,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "base/image_io.hpp"
 #include "scene/gltf/file_io.hpp"
-#include "scene/gltf/image_decode.hpp"
 #include "scene/gltf/prescan.hpp"
 
 namespace skin::gltf {
@@ -121,20 +121,25 @@ const Image& SidecarApplier::loadImage(const std::string& relative, const std::s
   if (bytes.size() > static_cast<std::size_t>(std::numeric_limits<int>::max())) {
     sfail("'" + relative + "' is too large");
   }
-  int w = 0, h = 0, comp = 0;
-  const int size = static_cast<int>(bytes.size());
   if (!pngChunksFit(bytes.data(), bytes.size())) sfail("'" + relative + "' is a truncated PNG");
-  if (!stbImageInfo(bytes.data(), size, &w, &h, &comp)) {
-    sfail("cannot decode '" + relative + "' (" + stbImageFailureReason() + ")");
+  ImageHeader header;
+  if (!readPngOrJpegHeader(bytes.data(), bytes.size(), &header, &why)) {
+    sfail("cannot decode '" + relative + "' (" + why + ")");
   }
-  if (static_cast<std::uint64_t>(w) * static_cast<std::uint64_t>(h) > max_image_pixels_) {
+  if (static_cast<std::uint64_t>(header.width) * static_cast<std::uint64_t>(header.height) >
+      max_image_pixels_) {
     sfail("'" + relative + "' is over the limit of " + std::to_string(max_image_pixels_) +
           " pixels");
   }
-  Image img;
-  if (!stbImageDecode(bytes.data(), size, &img)) {
-    sfail("cannot decode '" + relative + "' (" + stbImageFailureReason() + ")");
+  DecodedImage decoded;
+  if (!decodePngOrJpeg(bytes.data(), bytes.size(), 0, &decoded, &why)) {
+    sfail("cannot decode '" + relative + "' (" + why + ")");
   }
+  Image img;
+  img.width = decoded.width;
+  img.height = decoded.height;
+  img.channels = decoded.channels;
+  img.pixels = std::move(decoded.pixels);
   if (flip_y) {
     const std::size_t row = static_cast<std::size_t>(img.width) * img.channels;
     for (int y = 0; y < img.height / 2; ++y) {

@@ -1,7 +1,9 @@
 // The skin diffusion profile R(r) as a sum of six Gaussians: d'Eon & Luebke's fit to a
-// three-layer skin model (GPU Gems 3, ch. 14, table 14-1). Each Gaussian is normalised in 2-D,
-// G(v, r) = exp(-r² / 2v) / (2πv), and each channel's weights sum to 1, so the profile spreads
-// light without gaining or losing any. Distances in millimetres.
+// three-layer skin model (GPU Gems 3, ch. 14, table 14-1). The one copy of the table: the blur
+// fit (passes/blur_kernel), the pre-integrated LUT (passes/preintegrated_lut) and the CPU
+// reference (reference/surface_diffusion) all read it here. Each Gaussian is normalised in 2-D,
+// G(v, r) = exp(-r² / 2v) / (2πv), with v the variance per axis, and each channel's weights sum
+// to 1, so the profile spreads light without gaining or losing any. Distances in millimetres.
 #pragma once
 
 #include <array>
@@ -11,13 +13,13 @@
 
 namespace skin {
 
-struct ProfileGaussian {
-  double variance_mm2;
-  glm::dvec3 weight;  // RGB
+struct SkinProfileGaussian {
+  double variance_mm2;  // per axis
+  glm::dvec3 weight;    // RGB
 };
 
-inline const std::array<ProfileGaussian, 6>& skinProfileGaussians() {
-  static const std::array<ProfileGaussian, 6> kGaussians = {{
+inline const std::array<SkinProfileGaussian, 6>& skinProfileGaussians() {
+  static const std::array<SkinProfileGaussian, 6> kGaussians = {{
       {0.0064, {0.233, 0.455, 0.649}},
       {0.0484, {0.100, 0.336, 0.344}},
       {0.187, {0.118, 0.198, 0.0}},
@@ -26,6 +28,13 @@ inline const std::array<ProfileGaussian, 6>& skinProfileGaussians() {
       {7.41, {0.078, 0.0, 0.0}},
   }};
   return kGaussians;
+}
+
+// Variance per axis of the whole profile, per channel: Σ w_i v_i.
+inline glm::dvec3 skinProfileVariance() {
+  glm::dvec3 variance(0.0);
+  for (const SkinProfileGaussian& g : skinProfileGaussians()) variance += g.weight * g.variance_mm2;
+  return variance;
 }
 
 // G(v, r): the 2-D normalised Gaussian, per mm².
@@ -37,7 +46,7 @@ inline double gaussian2d(double variance_mm2, double r_mm) {
 // R(r) = Σ w_i G(v_i, r), per mm².
 inline glm::dvec3 skinProfile(double r_mm) {
   glm::dvec3 sum(0.0);
-  for (const ProfileGaussian& g : skinProfileGaussians()) {
+  for (const SkinProfileGaussian& g : skinProfileGaussians()) {
     sum += g.weight * gaussian2d(g.variance_mm2, r_mm);
   }
   return sum;
@@ -48,7 +57,7 @@ inline glm::dvec3 skinProfile(double r_mm) {
 // Σ w_i · erfc(x / (σ_i √2)) / 2.
 inline glm::dvec3 skinProfileStepResponse(double x_mm) {
   glm::dvec3 sum(0.0);
-  for (const ProfileGaussian& g : skinProfileGaussians()) {
+  for (const SkinProfileGaussian& g : skinProfileGaussians()) {
     sum += g.weight * (0.5 * std::erfc(x_mm / std::sqrt(2.0 * g.variance_mm2)));
   }
   return sum;
