@@ -3,10 +3,6 @@
 # `reference` command.
 skin_add_test(test_preintegrated_lut SOURCES test_preintegrated_lut.cpp LIBS skin_render)
 skin_add_test(test_copy_pass GL SOURCES test_copy_pass.cpp LIBS skin_render)
-set(SKIN_BENCH_CLI_SRC ${CMAKE_SOURCE_DIR}/src/app/bench_command.cpp
-                      ${CMAKE_SOURCE_DIR}/src/app/cli_common.cpp)
-skin_add_test(test_bench GL SOURCES test_bench.cpp ${SKIN_BENCH_CLI_SRC}
-              LIBS skin_bench CLI11::CLI11)
-target_include_directories(test_bench PRIVATE ${SKIN_INCLUDE_ROOTS}/app)
+skin_add_test(test_bench GL SOURCES test_bench.cpp LIBS skin_bench)
 skin_add_test(test_reference_command SOURCES test_reference_command.cpp LIBS skin_render)
 add_dependencies(test_reference_command skinrender)

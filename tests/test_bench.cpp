@@ -10,8 +10,8 @@
 #include <set>
 #include <sstream>
 
-#include "app/bench_command.hpp"
 #include "bench/bench_plot.hpp"
+#include "bench/bench_report.hpp"
 #include "bench/bench_sweep.hpp"
 #include "bench/plot_canvas.hpp"
 #include "config/board_catalog.hpp"

@@ -32,6 +32,9 @@
 #include "gl_test_env.hpp"
 #include "render/renderer.hpp"
 #include "scene/default_head.hpp"
+#include "setup/bad_option.hpp"
+#include "setup/quality_selection.hpp"
+#include "setup/settings_resolver.hpp"
 
 namespace skin {
 namespace {
@@ -41,22 +44,11 @@ constexpr int kWidth = 160;
 constexpr int kHeight = 96;
 constexpr int kTestLightMapBudget = 2048;
 
-GpuLimits limitsOf(const GlCapabilities& caps) {
-  GpuLimits limits;
-  limits.max_texture_size = caps.max_texture_size;
-  limits.float_render_targets = caps.half_float_render_targets;
-  limits.renderer = caps.renderer;
-  return limits;
-}
-
-// Board, then preset, as the CLI layers them; only the output size is the test's own.
+// Board, then preset, as every command resolves them; only the output size is the test's own.
 RenderSettings settingsFor(const BoardConfig& board, const QualityPreset& preset) {
-  RenderSettings s;
-  applyBoard(board, &s);
-  applyPreset(preset, &s);
-  s.width = kWidth;
-  s.height = kHeight;
-  return s;
+  SettingsOverrides overrides;
+  overrides.size = ImageSize{kWidth, kHeight};
+  return resolveRenderSettings(board, preset.name, overrides);
 }
 
 // Pixels that differ from the top-left corner (background: the head is framed in the middle).
@@ -137,7 +129,7 @@ class ShippedBoardTest : public test::GlTest, public ::testing::WithParamInterfa
 
 TEST_P(ShippedBoardTest, EveryPresetRendersOneFrameOnThisContext) {
   BoardConfig board = resolveBoardConfig(GetParam());
-  for (const std::string& w : fitBoardToLimits(&board, limitsOf(caps()))) {
+  for (const std::string& w : fitBoardToContext(&board, caps())) {
     std::printf("fit: %s\n", w.c_str());
   }
   ASSERT_GE(board.presets.size(), 3u);
@@ -254,7 +246,7 @@ TEST_F(PresetSwitchTest, SwitchingEveryFiveFramesLeaksNoGlObjectsOrMemory) {
 
   // generic-mesa with its switch rewired as a 2-bit selector over its three presets.
   BoardConfig board = resolveBoardConfig("generic-mesa");
-  fitBoardToLimits(&board, limitsOf(caps()));
+  fitBoardToContext(&board, caps());
   board.quality_switch.enabled = true;
   board.quality_switch.lines = {GpioLineRef{false, 17, ""}, GpioLineRef{false, 27, ""}};
   board.quality_switch.positions = {"low", "medium", "high", "high"};
@@ -391,7 +383,7 @@ class SwitchFaultTest : public test::GlTest {
 TEST_F(SwitchFaultTest, MissingChipWarnsOnceKeepsTheDefaultAndRenders) {
   BoardConfig board = resolveBoardConfig("rpi4");
   ASSERT_TRUE(board.quality_switch.enabled);
-  fitBoardToLimits(&board, limitsOf(caps()));
+  fitBoardToContext(&board, caps());
 
   QualitySwitch quality_switch(board, makeSystemLineSource(), monotonicNowNs());
   EXPECT_FALSE(quality_switch.active());
@@ -447,6 +439,135 @@ TEST_F(SwitchFaultTest, SkinrenderOnRpi4WarnsOnceAndWritesTheImage) {
   EXPECT_NE(warning_lines[0].find(expected), std::string::npos) << warning_lines[0];
   EXPECT_TRUE(default_preset) << "see " << log;
   EXPECT_TRUE(std::filesystem::exists(png));
+}
+
+// ---------------------------------------------------------------------------------------------
+// 4. The resolver every command calls (no GL): board -> preset -> command line, the platform
+// and the quality switch's source.
+
+TEST(SettingsResolver, OverridesWinOverThePresetWhichWinsOverTheBoard) {
+  const BoardConfig board = loadBoard("generic-mesa", {});
+  const QualityPreset& low = board.preset("low");
+  const RenderSettings plain = resolveRenderSettings(board, "low", {});
+  EXPECT_EQ(plain.width, board.output_width);
+  EXPECT_EQ(plain.height, board.output_height);
+  EXPECT_EQ(plain.light_map_format, board.light_map_format);
+  EXPECT_EQ(plain.light_map_size, low.light_map_size);
+  EXPECT_EQ(plain.blur_passes, low.blur_passes);
+  EXPECT_EQ(plain.poisson_taps, low.poisson_taps);
+  EXPECT_EQ(plain.shadow_map_size, low.shadow_map_size);
+  EXPECT_EQ(plain.dilation, low.dilation);
+  EXPECT_EQ(plain.technique, Technique::kTextureSpace) << "no board or preset sets it";
+  EXPECT_TRUE(plain.cull);
+
+  SettingsOverrides typed;
+  typed.size = ImageSize{320, 200};
+  typed.light_map_size = 256;
+  typed.blur_passes = low.blur_passes + 3;
+  typed.technique = Technique::kPlain;
+  typed.cull = false;
+  const RenderSettings s = resolveRenderSettings(board, "low", typed);
+  EXPECT_EQ(s.width, 320);
+  EXPECT_EQ(s.height, 200);
+  EXPECT_EQ(s.light_map_size, 256);
+  EXPECT_EQ(s.blur_passes, low.blur_passes + 3);
+  EXPECT_EQ(s.technique, Technique::kPlain);
+  EXPECT_FALSE(s.cull);
+  EXPECT_EQ(s.poisson_taps, low.poisson_taps) << "not overridden: the preset's";
+  EXPECT_EQ(s.shadow_map_size, low.shadow_map_size);
+  EXPECT_EQ(s.hair_shadows, low.hair_shadows);
+}
+
+TEST(SettingsResolver, PlatformIsTheBoardsUnlessGiven) {
+  const BoardConfig rpi4 = loadBoard("rpi4", {});
+  ASSERT_EQ(rpi4.egl_platform, EglPlatformPreference::kEgl);
+  EXPECT_EQ(platformFor(rpi4, std::nullopt), PlatformChoice::kEgl);
+  EXPECT_EQ(platformFor(rpi4, PlatformChoice::kAuto), PlatformChoice::kAuto) << "--platform wins";
+  EXPECT_EQ(platformFor(rpi4, PlatformChoice::kOsMesa), PlatformChoice::kOsMesa);
+  BoardConfig osmesa_board = rpi4;
+  osmesa_board.egl_platform = EglPlatformPreference::kOsmesa;
+  EXPECT_EQ(platformFor(osmesa_board, std::nullopt), PlatformChoice::kOsMesa);
+  SetupRequest request;
+  request.board = "generic-mesa";
+  EXPECT_EQ(resolveBeforeContext(request).platform, PlatformChoice::kAuto);
+}
+
+TEST(SettingsResolver, QualityMustNameAPresetOfTheBoardBeforeAnyContext) {
+  EXPECT_THROW(loadBoard("generic-mesa", {"ultra", ""}), ConfigError);
+  EXPECT_EQ(loadBoard("generic-mesa", {"low", ""}).name, "generic-mesa");
+}
+
+TEST(SettingsResolver, FrameRateIsTheBoardsElseThirty) {
+  EXPECT_EQ(frameRateHzOf(loadBoard("jetson-orin-nano", {})), 60);
+  EXPECT_EQ(frameRateHzOf(BoardConfig{}), kDefaultFrameRateHz);
+  EXPECT_EQ(kDefaultFrameRateHz, 30);
+}
+
+TEST(QualitySelection, QualityOverridesAWiredSwitchWhichIsNotRead) {
+  const BoardConfig rpi4 = loadBoard("rpi4", {});
+  ASSERT_TRUE(rpi4.quality_switch.enabled);
+  SimulatedClock clock;
+  EXPECT_EQ(qualitySwitchSourceFor(rpi4, {"low", ""}, &clock), nullptr);
+  QualitySelection selection = openQualitySelection(rpi4, {"low", ""}, &clock);
+  EXPECT_EQ(selection.preset(), "low");
+  EXPECT_TRUE(selection.qualityOverridesSwitch());
+  EXPECT_FALSE(selection.pollPresetChange().has_value());
+  EXPECT_TRUE(selection.takeWarnings().empty());
+}
+
+TEST(QualitySelection, NoSwitchWiredMeansTheDefaultPreset) {
+  BoardConfig board = loadBoard("generic-mesa", {});
+  board.quality_switch.enabled = false;
+  SimulatedClock clock;
+  EXPECT_EQ(qualitySwitchSourceFor(board, {}, &clock), nullptr);
+  const QualitySelection selection = openQualitySelection(board, {}, &clock);
+  EXPECT_EQ(selection.preset(), board.default_preset);
+  EXPECT_FALSE(selection.qualityOverridesSwitch());
+}
+
+TEST(QualitySelection, AScriptOnABoardWithoutASwitchIsABadOption) {
+  BoardConfig board = loadBoard("generic-mesa", {});
+  board.quality_switch.enabled = false;
+  SimulatedClock clock;
+  try {
+    qualitySwitchSourceFor(board, {"", "/nonexistent/switch.txt"}, &clock);
+    FAIL() << "expected BadOption";
+  } catch (const BadOption& e) {
+    EXPECT_NE(std::string(e.what()).find("--gpio-script /nonexistent/switch.txt: board "),
+              std::string::npos)
+        << e.what();
+  }
+  board.quality_switch.enabled = true;
+  EXPECT_THROW(qualitySwitchSourceFor(board, {"", "/nonexistent/switch.txt"}, &clock), BadOption)
+      << "a script that cannot be read";
+}
+
+// The script runs on the caller's frame clock: its edge at 100 ms selects the next preset once
+// the debounce time has passed on that clock, whatever the wall clock does.
+TEST(QualitySelection, AScriptedSwitchFollowsTheFrameClock) {
+  BoardConfig board = loadBoard("generic-mesa", {});
+  board.quality_switch.enabled = true;
+  board.quality_switch.lines = {GpioLineRef{false, 17, ""}, GpioLineRef{false, 27, ""}};
+  board.quality_switch.positions = {"low", "medium", "high", "high"};
+  const std::string script =
+      ::testing::TempDir() + "resolver_switch_" + std::to_string(getpid()) + ".txt";
+  std::ofstream(script) << "initial 0\n100 0 1\n";
+  SimulatedClock clock;
+  QualitySelection selection = openQualitySelection(board, {"", script}, &clock);
+  EXPECT_EQ(selection.preset(), "low");
+  int changed_at_ms = -1;
+  for (int ms = 0; ms <= 400 && changed_at_ms < 0; ms += 10) {
+    clock.setMs(ms);
+    if (auto change = selection.pollPresetChange()) {
+      EXPECT_EQ(*change, "medium");
+      changed_at_ms = ms;
+    }
+  }
+  EXPECT_EQ(selection.preset(), "medium");
+  EXPECT_GE(changed_at_ms, 100 + board.quality_switch.debounce_ms);
+  EXPECT_LE(changed_at_ms, 100 + board.quality_switch.debounce_ms + 20);
+  EXPECT_TRUE(selection.takeWarnings().empty());
+  std::remove(script.c_str());
 }
 
 }  // namespace

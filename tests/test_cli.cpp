@@ -2,10 +2,6 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
-#define STB_IMAGE_STATIC
-#define STB_IMAGE_IMPLEMENTATION
-#include <stb_image.h>
-
 #include <nlohmann/json.hpp>
 
 #include <array>
@@ -13,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "base/image_io.hpp"
 #include "platform/gl_context.hpp"
 
 namespace skin {
@@ -81,12 +78,12 @@ TEST(Cli, HelpDocumentsEveryOption) {
 }
 
 std::vector<std::uint8_t> loadPng(const std::string& path, int* w, int* h) {
-  int channels = 0;
-  stbi_uc* data = stbi_load(path.c_str(), w, h, &channels, 4);
-  if (!data) return {};
-  std::vector<std::uint8_t> pixels(data, data + static_cast<std::size_t>(*w) * *h * 4);
-  stbi_image_free(data);
-  return pixels;
+  DecodedImage image;
+  std::string why;
+  if (!readPngOrJpegFile(path, 4, &image, &why)) return {};
+  *w = image.width;
+  *h = image.height;
+  return std::move(image.pixels);
 }
 
 TEST(Cli, EglAndOsmesaRenderTheDefaultHeadAlike) {
@@ -149,6 +146,30 @@ TEST(Cli, StatsJsonNamesRendererFormatAndEveryExecutedPass) {
   }
   std::filesystem::remove(stats);
   std::filesystem::remove(png);
+}
+
+// --orbit-speed is degrees per second in render as in the kiosk: frame n is n / target_fps
+// seconds in (generic-mesa 30 fps, jetson-orin-nano 60 fps).
+TEST(Cli, OrbitSpeedIsDegreesPerSecondOnTheBoardsFrameClock) {
+  for (const auto& [board, step_deg] :
+       {std::pair<std::string, double>{"generic-mesa", 1.0}, {"jetson-orin-nano", 0.5}}) {
+    const std::string stats = tempPath("orbit_" + board + ".json"),
+                      png = tempPath("orbit_" + board + ".png");
+    const CliRun r = runCli("render --board " + board +
+                            " --platform egl --size 32x32 --lightmap 32 --shadow-map 64 "
+                            "--blur-passes 1 --frames 4 --camera-orbit 10 --orbit-speed 30 --out " +
+                            png + " --stats-json " + stats);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    std::ifstream in(stats);
+    const nlohmann::json j = nlohmann::json::parse(in);
+    ASSERT_EQ(j["frames"].size(), 4u);
+    for (int f = 0; f < 4; ++f) {
+      EXPECT_NEAR(j["frames"][f]["camera_orbit_deg"].get<double>(), 10.0 + step_deg * f, 1e-9)
+          << board << " frame " << f;
+    }
+    std::filesystem::remove(stats);
+    std::filesystem::remove(png);
+  }
 }
 
 TEST(Cli, DumpDirHoldsEveryStage) {

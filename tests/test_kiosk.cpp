@@ -23,10 +23,7 @@
 #include <fstream>
 #include <thread>
 
-#define STB_IMAGE_STATIC
-#define STB_IMAGE_IMPLEMENTATION
-#include <stb_image.h>
-
+#include "base/image_io.hpp"
 #include "gl/objects.hpp"
 #include "kiosk/kiosk_dump.hpp"
 #include "kiosk/kiosk_loop.hpp"
@@ -233,10 +230,11 @@ class KioskTest : public ::testing::Test {
 };
 
 bool validPng(const fs::path& path, int* w, int* h) {
-  int channels = 0;
-  unsigned char* pixels = stbi_load(path.c_str(), w, h, &channels, 4);
-  if (pixels == nullptr) return false;
-  stbi_image_free(pixels);
+  DecodedImage image;
+  std::string why;
+  if (!readPngOrJpegFile(path, 4, &image, &why)) return false;
+  *w = image.width;
+  *h = image.height;
   return true;
 }
 
@@ -695,6 +693,26 @@ TEST_F(KioskTest, SighupToANewTargetFpsKeepsTheFrameClockContinuous) {
     const double step = direction * (orbit_deg[i] - orbit_deg[i - 1]);
     EXPECT_NEAR(step, i <= 11 ? 1.0 : 0.5, 0.01) << "frame " << i;
   }
+}
+
+// Without --platform the board's egl_platform decides, as in render and bench: a board that
+// asks for this test's platform gets it, whichever platform auto would have picked.
+TEST_F(KioskTest, WithoutPlatformTheBoardsEglPlatformDecides) {
+  const bool osmesa = testPlatform() == PlatformChoice::kOsMesa;
+  nlohmann::json board = switchlessBoard("low", 30);
+  board["egl_platform"] = osmesa ? "osmesa" : "egl";
+  writeBoard(board);
+  KioskOptions o = smallKiosk();
+  o.platform.reset();
+  o.frames = 2;
+  KioskHooks hooks;
+  std::vector<std::string> lines;
+  hooks.log = [&](const std::string& line) { lines.push_back(line); };
+  KioskReport report;
+  ASSERT_EQ(runKioskLoop(o, hooks, &report), 0);
+  ASSERT_FALSE(lines.empty());
+  const std::string expected = std::string("kiosk on ") + (osmesa ? "osmesa" : "egl") + " (";
+  EXPECT_NE(lines[0].find(expected), std::string::npos) << lines[0];
 }
 
 // The LeakSanitizer step's canary, run only by tests/kiosk.cmake in sanitizer builds: a frame

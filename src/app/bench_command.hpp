@@ -1,22 +1,23 @@
-// `skinrender bench`: the speed/accuracy sweep (bench_sweep.hpp) on a headless context, with a
-// progress bar on stderr, a table on stdout, and CSV, JSON and a PNG trade picture on request.
+// `skinrender bench`: the speed/accuracy sweep (src/bench/) on a headless context, with a
+// progress bar on stderr, the summary on stdout, and CSV, JSON and a PNG trade picture on
+// request.
 #pragma once
 
-#include <iosfwd>
+#include <optional>
 #include <string>
 
 #include <CLI/CLI.hpp>
 
 #include "bench/bench_sweep.hpp"
-#include "platform/gl_context.hpp"
+#include "setup/settings_resolver.hpp"
 
 namespace skin {
 
 struct BenchCommandOptions {
-  PlatformChoice platform = PlatformChoice::kAuto;
-  std::string board = "generic-mesa";
+  SetupRequest setup;      // the board and the platform; the sweep picks presets and settings
   std::string scene_path;  // empty: the built-in head
   std::string sidecar;
+  std::optional<ImageSize> size;  // unset: the board's output (quick: 200x120)
   BenchOptions bench;
   std::string csv;
   std::string json;
@@ -26,10 +27,5 @@ struct BenchCommandOptions {
 void addBenchOptions(CLI::App& command, BenchCommandOptions* options);
 // Returns the process exit code: 0, 1 (GL/platform failure), 2 (bad input).
 int runBenchCommand(const BenchCommandOptions& options);
-
-// The report as the terminal table, CSV and JSON (also used by tests).
-void printBenchTable(std::ostream& out, const BenchReport& report);
-std::string benchCsv(const BenchReport& report);
-std::string benchJson(const BenchReport& report);
 
 }  // namespace skin

@@ -1,39 +1,22 @@
 #include "app/cli_common.hpp"
 
-#include <cstdio>
 #include <iostream>
+#include <map>
 
 #include "config/board_config.hpp"
 #include "gl/gl.hpp"
-#include "platform/gl_context.hpp"
 #include "scene/input_error.hpp"
 
 namespace skin {
 
-bool parseSize(const std::string& text, int* width, int* height) {
-  int w = 0, h = 0;
-  char x = 0, extra = 0;
-  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X') ||
-      w < 1 || h < 1 || w > 16384 || h > 16384) {
-    return false;
-  }
-  *width = w;
-  *height = h;
-  return true;
+void addBoardOption(CLI::App& command, std::string* board) {
+  command
+      .add_option("--board", *board,
+                  "Board config: a shipped board name (see `skinrender boards`) or a JSON file")
+      ->default_str("generic-mesa");
 }
 
-CLI::Validator sizeValidator() {
-  return CLI::Validator(
-      [](std::string& text) {
-        int w = 0, h = 0;
-        return parseSize(text, &w, &h)
-                   ? std::string()
-                   : "'" + text + "' is not WIDTHxHEIGHT with each side in 1..16384 (e.g. 800x480)";
-      },
-      "WxH");
-}
-
-void addPlatformOption(CLI::App& command, PlatformChoice* platform) {
+void addPlatformOption(CLI::App& command, std::optional<PlatformChoice>* platform) {
   static const std::map<std::string, PlatformChoice> kPlatforms = {
       {"auto", PlatformChoice::kAuto},
       {"egl", PlatformChoice::kEgl},
@@ -42,7 +25,59 @@ void addPlatformOption(CLI::App& command, PlatformChoice* platform) {
       .add_option("--platform", *platform,
                   "Headless platform: auto (EGL, then OSMesa), egl, osmesa")
       ->transform(CLI::CheckedTransformer(kPlatforms, CLI::ignore_case))
-      ->default_str("auto");
+      ->default_str("the board's egl_platform (generic-mesa: auto)");
+}
+
+void addSceneOptions(CLI::App& command, std::string* scene_path, std::string* sidecar) {
+  command.add_option("--scene", *scene_path,
+                     "glTF 2.0 file (.gltf/.glb) instead of the built-in head");
+  command.add_option("--sidecar", *sidecar,
+                     "Side-car JSON for --scene: mesh roles and external maps (default: "
+                     "<scene>.skin.json next to the file)");
+}
+
+void addSizeOption(CLI::App& command, std::optional<ImageSize>* size,
+                   const std::string& default_text) {
+  const CLI::Validator size_format(
+      [](std::string& text) {
+        ImageSize parsed;
+        return parseImageSize(text, &parsed)
+                   ? std::string()
+                   : "'" + text + "' is not WIDTHxHEIGHT with each side in 1..16384 (e.g. 800x480)";
+      },
+      "WxH");
+  command
+      .add_option_function<std::string>(
+          "--size",
+          [size](const std::string& text) {
+            ImageSize parsed;
+            if (parseImageSize(text, &parsed)) *size = parsed;
+          },
+          "Image size WIDTHxHEIGHT")
+      ->check(size_format)
+      ->default_str(default_text);
+}
+
+HeadlessContext openHeadlessContext(PlatformChoice platform, bool verbose) {
+  std::vector<std::string> attempts;
+  HeadlessContext gl;
+  try {
+    gl.context = createHeadlessContext(platform, &attempts);
+  } catch (const PlatformError&) {
+    for (const auto& line : attempts) std::cerr << "skinrender: tried " << line << "\n";
+    throw;
+  }
+  if (verbose) {
+    for (const auto& line : attempts) std::cerr << "skinrender: tried " << line << "\n";
+  }
+  gl.caps = detectCapabilities(*gl.context);
+  std::cerr << "skinrender: platform " << gl.context->platformName() << " (" << gl.context->detail()
+            << "), GL_RENDERER " << gl.caps.renderer << ", " << gl.caps.version << "\n";
+  return gl;
+}
+
+void printWarnings(const std::vector<std::string>& warnings) {
+  for (const auto& w : warnings) std::cerr << "skinrender: warning: " << w << "\n";
 }
 
 int reportFailures(const std::function<int()>& command) {

@@ -1,34 +1,43 @@
-// What every skinrender subcommand shares: the WxH option format and how failures reach the
-// user (one line on stderr; exit 2 for bad input, 1 for GL and platform failures).
+// What every skinrender subcommand shares: the options several of them take (declared here once,
+// with one help text each), the WxH format, opening the headless context, and how failures
+// reach the user (one line on stderr; exit 2 for bad input, 1 for GL and platform failures).
 #pragma once
 
 #include <CLI/CLI.hpp>
 
 #include <functional>
-#include <stdexcept>
+#include <memory>
+#include <optional>
 #include <string>
+#include <vector>
 
-#include "config/board_config.hpp"
 #include "gl/capabilities.hpp"
 #include "platform/gl_context.hpp"
-#include "scene/scene.hpp"
+#include "setup/bad_option.hpp"
 #include "setup/settings_resolver.hpp"
 
 namespace skin {
 
-// Bad input found after parsing (an option value the live context rejects, a file that cannot
-// be written): one line naming the option, exit code 2.
-class BadOption : public std::invalid_argument {
- public:
-  using std::invalid_argument::invalid_argument;
+// --board NAME|FILE (default generic-mesa).
+void addBoardOption(CLI::App& command, std::string* board);
+// --platform auto|egl|osmesa; left unset, the board's egl_platform decides.
+void addPlatformOption(CLI::App& command, std::optional<PlatformChoice>* platform);
+// --scene FILE and --sidecar FILE: a glTF head instead of the built-in one.
+void addSceneOptions(CLI::App& command, std::string* scene_path, std::string* sidecar);
+// --size WxH (parseImageSize); `default_text` says what an unset size means for this command.
+void addSizeOption(CLI::App& command, std::optional<ImageSize>* size,
+                   const std::string& default_text);
+
+struct HeadlessContext {
+  std::unique_ptr<GlContext> context;
+  GlCapabilities caps;
 };
+// Creates the context and says which platform and GL_RENDERER it got. Every fallback step tried
+// is printed when creation fails (then PlatformError is rethrown) and, with `verbose`, always.
+HeadlessContext openHeadlessContext(PlatformChoice platform, bool verbose);
 
-// "800x480" (or "800X480"), each side in 1..16384.
-bool parseSize(const std::string& text, int* width, int* height);
-CLI::Validator sizeValidator();
-
-// --platform auto|egl|osmesa, the same for every subcommand that opens a context.
-void addPlatformOption(CLI::App& command, PlatformChoice* platform);
+// "skinrender: warning: <line>" for each.
+void printWarnings(const std::vector<std::string>& warnings);
 
 // Runs `command` and turns every exception into one line and an exit code: 2 for bad input
 // (BadOption and other std::invalid_argument, board ConfigError, glTF InputError), 1 for GL,

@@ -9,10 +9,7 @@
 namespace skin {
 
 void addKioskOptions(CLI::App& command, KioskOptions* o) {
-  command
-      .add_option("--board", o->board,
-                  "Board config: a shipped board name or a JSON file (re-read on SIGHUP)")
-      ->default_str("generic-mesa");
+  addBoardOption(command, &o->board);
   command.add_option("--quality", o->quality,
                      "Quality preset; overrides the GPIO quality switch. Default: the switch "
                      "position, else the board's default");

@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "app/bench_command.hpp"
+#include "app/cli_common.hpp"
 #include "app/kiosk_command.hpp"
 #include "app/reference_command.hpp"
 #include "app/render_command.hpp"
@@ -58,7 +59,7 @@ int main(int argc, char** argv) {
   std::string check_board = "generic-mesa";
   CLI::App* gpio_check =
       app.add_subcommand("gpio-check", "Read the board's quality switch now (wiring check)");
-  gpio_check->add_option("--board", check_board, "Board name or file")->default_str("generic-mesa");
+  skin::addBoardOption(*gpio_check, &check_board);
 
   skin::ReferenceCommandOptions reference_options;
   CLI::App* reference = app.add_subcommand(
@@ -72,7 +73,9 @@ int main(int argc, char** argv) {
 
   skin::KioskOptions kiosk_options;
   CLI::App* kiosk = app.add_subcommand(
-      "kiosk", "Render forever on a board (display or headless), until SIGINT/SIGTERM");
+      "kiosk",
+      "Render forever on a board (display or headless), until SIGINT/SIGTERM; SIGHUP re-reads "
+      "the board config");
   skin::addKioskOptions(*kiosk, &kiosk_options);
 
   try {
@@ -86,10 +89,7 @@ int main(int argc, char** argv) {
     std::cerr << "skinrender: " << e.what() << " (see skinrender --help-all)\n";
     return 2;
   }
-  if (render->parsed()) {
-    skin::noteExplicitOptions(*render, &render_options);
-    return skin::runRender(render_options);
-  }
+  if (render->parsed()) return skin::runRender(render_options);
   if (boards->parsed()) return listBoards();
   if (reference->parsed()) return skin::runReferenceCommand(reference_options);
   if (bench->parsed()) return skin::runBenchCommand(bench_options);

@@ -43,16 +43,8 @@ std::vector<std::uint8_t> readPngRgba8(const std::string& path, int* width, int*
 }  // namespace
 
 void addReferenceOptions(CLI::App& command, ReferenceCommandOptions* o) {
-  command.add_option("--scene", o->scene_path,
-                     "glTF 2.0 file (.gltf/.glb) instead of the built-in head");
-  command.add_option("--sidecar", o->sidecar,
-                     "Side-car JSON for --scene (default: <scene>.skin.json next to the file)");
-  command
-      .add_option_function<std::string>(
-          "--size", [o](const std::string& text) { parseSize(text, &o->width, &o->height); },
-          "Image size WIDTHxHEIGHT (the GPU image to compare must have the same)")
-      ->check(sizeValidator())
-      ->default_str("800x480");
+  addSceneOptions(command, &o->scene_path, &o->sidecar);
+  addSizeOption(command, &o->size, "800x480");
   command.add_option("--out", o->out, "Output PNG (sRGB, as the final pass writes)")
       ->default_str("reference.png");
   command.add_option(
@@ -72,20 +64,21 @@ namespace {
 
 int referenceCommand(const ReferenceCommandOptions& options) {
   Scene scene = loadSceneOrDefault(options.scene_path, options.sidecar);
+  const ImageSize size = options.size.value_or(kDefaultReferenceSize);
   // Read the image to compare first: a wrong size should not cost minutes of reference.
   std::vector<std::uint8_t> other;
   if (!options.compare.empty()) {
     int w = 0, h = 0;
     other = readPngRgba8(options.compare, &w, &h);
-    if (w != options.width || h != options.height) {
+    if (w != size.width || h != size.height) {
       throw BadOption("--compare " + options.compare + ": " + std::to_string(w) + "x" +
-                      std::to_string(h) + " differs from --size " + std::to_string(options.width) +
-                      "x" + std::to_string(options.height));
+                      std::to_string(h) + " differs from --size " + std::to_string(size.width) +
+                      "x" + std::to_string(size.height));
     }
   }
   ReferenceOptions ref;
-  ref.width = options.width;
-  ref.height = options.height;
+  ref.width = size.width;
+  ref.height = size.height;
   if (options.spacing_mm > 0.0) ref.sample_spacing_mm = options.spacing_mm;
   ref.cache_dir = options.cache_dir;
   ref.use_cache = !options.no_cache;

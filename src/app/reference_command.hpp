@@ -2,17 +2,21 @@
 // the error of another image against it over the head's pixels.
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include <CLI/CLI.hpp>
 
+#include "setup/settings_resolver.hpp"
+
 namespace skin {
 
+constexpr ImageSize kDefaultReferenceSize{800, 480};
+
 struct ReferenceCommandOptions {
-  std::string scene_path;  // empty: the built-in default head
-  std::string sidecar;     // glTF side-car (roles, external maps)
-  int width = 800;
-  int height = 480;
+  std::string scene_path;         // empty: the built-in default head
+  std::string sidecar;            // glTF side-car (roles, external maps)
+  std::optional<ImageSize> size;  // unset: kDefaultReferenceSize
   std::string out = "reference.png";
   std::string cache_dir;  // empty: $XDG_CACHE_HOME/skin-es
   bool no_cache = false;

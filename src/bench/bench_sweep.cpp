@@ -14,23 +14,12 @@
 #include "passes/copy_pass.hpp"
 #include "reference/reference_renderer.hpp"
 #include "render/renderer.hpp"
+#include "setup/settings_resolver.hpp"
 
 namespace skin {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-// Culling (RenderSettings::cull, the early-z issue) may or may not be in this tree: the flag's
-// address when the member exists, else null, so the sweep gets a culling axis exactly when the
-// renderer has one.
-template <typename S>
-auto cullingFlag(S& settings, int) -> decltype(&settings.cull) {
-  return &settings.cull;
-}
-template <typename S>
-bool* cullingFlag(S&, long) {
-  return nullptr;
-}
 
 // What `auto` resolves to on this context, as the renderer decides it.
 LightMapFormatPreference resolvedFormat(LightMapFormatPreference preference,
@@ -51,14 +40,12 @@ std::string anchorPresetName(const BoardConfig& board) {
   return board.presets.back().name;  // cheapest first by convention: the last is the richest
 }
 
+// The board and the preset as every command resolves them, at the bench's image size.
 RenderSettings settingsForPreset(const BoardConfig& board, const QualityPreset& preset, int width,
                                  int height) {
-  RenderSettings s;
-  applyBoard(board, &s);
-  applyPreset(preset, &s);
-  s.width = width;
-  s.height = height;
-  return s;
+  SettingsOverrides size;
+  size.size = ImageSize{width, height};
+  return resolveRenderSettings(board, preset.name, size);
 }
 
 struct Measured {
@@ -155,6 +142,57 @@ void resolveOptions(const BoardConfig& board, BenchOptions* o) {
   }
 }
 
+// One configuration: its frames, the per-pass medians, the error against the reference and the
+// fetch-rate yardstick. Throws what the GPU throws (GlError, e.g. GL_OUT_OF_MEMORY).
+void measureRow(const GlCapabilities& caps, const Scene& scene, const ReferenceImage& reference,
+                const BenchOptions& options, BenchRow* row, BenchReport* report) {
+  Renderer renderer(caps, scene, row->config.settings);
+  if (report->timing_method.empty()) report->timing_method = renderer.timingMethod();
+  const Measured m = measureFrames(renderer, options.warmup, options.frames);
+  row->frame_ms = medianOf(m.frame_ms);
+  row->cpu_ms = medianOf(m.cpu_ms);
+  for (const std::string& pass : m.pass_order) {
+    row->passes.push_back({pass, medianOf(m.pass_ms.at(pass))});
+  }
+  const std::vector<std::uint8_t> image = renderer.finalImageRgba8();
+  row->errors =
+      compareImages(image, reference.srgb_rgba, options.width, options.height, 4, reference.mask);
+  report->head_pixels = row->errors.pixels;
+  row->render_target_bytes = renderer.renderTargetBytes();
+  const FramePlan& plan = renderer.plan();
+  row->light_map_size = plan.light_map_size;
+  row->blur_passes = plan.count(PassKind::kBlur);
+  row->copy_ms = kNaN;
+  row->copy_cpu_ms = kNaN;
+  row->covered_fraction = kNaN;
+  if (plan.light_map_size > 0) {
+    row->light_map_format = renderer.lightMapFormat().name;
+    row->copy_ms = measureCopy(caps, renderer, options.warmup, options.frames,
+                               &row->covered_fraction, &row->copy_cpu_ms);
+    // Blur pass j of the frame ran kernel blur_index of the plan's j-th blur pass.
+    std::vector<int> blur_kernel;
+    for (const PlannedPass& p : plan.passes) {
+      if (p.kind == PassKind::kBlur) blur_kernel.push_back(p.blur_index);
+    }
+    const auto& kernels = renderer.blurKernels();
+    for (std::size_t j = 0; j < blur_kernel.size(); ++j) {
+      const std::string key = "blur#" + std::to_string(j);
+      const auto it = std::find_if(row->passes.begin(), row->passes.end(),
+                                   [&](const PassMedian& p) { return p.pass == key; });
+      const int k = blur_kernel[j];
+      if (it == row->passes.end() || k < 0 || static_cast<std::size_t>(k) >= kernels.size()) {
+        continue;
+      }
+      const int taps = static_cast<int>(kernels[static_cast<std::size_t>(k)].taps.size());
+      row->taps_per_pass = taps;
+      row->fetch_ratios.push_back(it->ms / (taps * row->copy_ms));
+    }
+  }
+  if (row->taps_per_pass == 0 && row->blur_passes > 0) {
+    row->taps_per_pass = row->config.settings.poisson_taps + 1;
+  }
+}
+
 }  // namespace
 
 double medianOf(std::vector<double> values) {
@@ -189,14 +227,9 @@ std::vector<BenchConfig> designSweep(const BoardConfig& board, const GlCapabilit
     BenchConfig plain{"plain", "technique", anchor};
     plain.settings.technique = Technique::kPlain;
     configs.push_back(plain);
-    Technique preintegrated{};
-    if (parseTechnique("preintegrated", &preintegrated)) {
-      BenchConfig row{"preintegrated", "technique", anchor};
-      row.settings.technique = preintegrated;
-      configs.push_back(row);
-    } else {
-      note("preintegrated: not built (this renderer has no --technique preintegrated)");
-    }
+    BenchConfig preintegrated{"preintegrated", "technique", anchor};
+    preintegrated.settings.technique = Technique::kPreintegrated;
+    configs.push_back(preintegrated);
   }
   const int max_light_map =
       std::min(caps.max_texture_size > 0 ? caps.max_texture_size : 16384,
@@ -257,14 +290,8 @@ std::vector<BenchConfig> designSweep(const BoardConfig& board, const GlCapabilit
     vary("format", lightMapFormatPreferenceName(f),
          [f](RenderSettings* s) { s->light_map_format = f; });
   }
-  RenderSettings probe = anchor;
-  if (bool* cull = cullingFlag(probe, 0)) {
-    const bool on = *cull;
-    vary("culling", on ? "no cull" : "cull",
-         [on](RenderSettings* s) { *cullingFlag(*s, 0) = !on; });
-  } else {
-    note("culling: not in this renderer's settings, no culling axis");
-  }
+  const bool cull = anchor.cull;
+  vary("culling", cull ? "no cull" : "cull", [cull](RenderSettings* s) { s->cull = !cull; });
   return configs;
 }
 
@@ -337,51 +364,7 @@ BenchReport runBench(const GlCapabilities& caps, const Scene& scene, const Board
     BenchRow row;
     row.config = config;
     try {
-      Renderer renderer(caps, scene, config.settings);
-      if (report.timing_method.empty()) report.timing_method = renderer.timingMethod();
-      const Measured m = measureFrames(renderer, options.warmup, options.frames);
-      row.frame_ms = medianOf(m.frame_ms);
-      row.cpu_ms = medianOf(m.cpu_ms);
-      for (const std::string& pass : m.pass_order) {
-        row.passes.push_back({pass, medianOf(m.pass_ms.at(pass))});
-      }
-      const std::vector<std::uint8_t> image = renderer.finalImageRgba8();
-      row.errors = compareImages(image, reference.srgb_rgba, options.width, options.height, 4,
-                                 reference.mask);
-      report.head_pixels = row.errors.pixels;
-      row.render_target_bytes = renderer.renderTargetBytes();
-      const FramePlan& plan = renderer.plan();
-      row.light_map_size = plan.light_map_size;
-      row.blur_passes = plan.count(PassKind::kBlur);
-      row.copy_ms = kNaN;
-      row.copy_cpu_ms = kNaN;
-      row.covered_fraction = kNaN;
-      if (plan.light_map_size > 0) {
-        row.light_map_format = renderer.lightMapFormat().name;
-        row.copy_ms = measureCopy(caps, renderer, options.warmup, options.frames,
-                                  &row.covered_fraction, &row.copy_cpu_ms);
-        // Blur pass j of the frame ran kernel blur_index of the plan's j-th blur pass.
-        std::vector<int> blur_kernel;
-        for (const PlannedPass& p : plan.passes) {
-          if (p.kind == PassKind::kBlur) blur_kernel.push_back(p.blur_index);
-        }
-        const auto& kernels = renderer.blurKernels();
-        for (std::size_t j = 0; j < blur_kernel.size(); ++j) {
-          const std::string key = "blur#" + std::to_string(j);
-          const auto it = std::find_if(row.passes.begin(), row.passes.end(),
-                                       [&](const PassMedian& p) { return p.pass == key; });
-          const int k = blur_kernel[j];
-          if (it == row.passes.end() || k < 0 || static_cast<std::size_t>(k) >= kernels.size()) {
-            continue;
-          }
-          const int taps = static_cast<int>(kernels[static_cast<std::size_t>(k)].taps.size());
-          row.taps_per_pass = taps;
-          row.fetch_ratios.push_back(it->ms / (taps * row.copy_ms));
-        }
-      }
-      if (row.taps_per_pass == 0 && row.blur_passes > 0) {
-        row.taps_per_pass = config.settings.poisson_taps + 1;
-      }
+      measureRow(caps, scene, reference, options, &row, &report);
     } catch (const std::runtime_error& e) {  // GlError (e.g. GL_OUT_OF_MEMORY) and the like
       row.error = e.what();
       message(config.label + ": " + row.error);

@@ -1,6 +1,7 @@
 // `skinrender bench`, the measuring part: which configurations to run, running them against the
 // CPU reference, the fetch-rate yardstick and the Pareto front of frame time against error.
-// No printing and no files here (bench_command.cpp does that), so tests call it directly.
+// No printing and no files here (bench_report.hpp formats a run, the command writes it), so tests
+// call it directly.
 //
 // The sweep is one factor at a time around the board's `high` preset (its most expensive one,
 // when it has no `high`), plus every preset and the baselines: a full cross product of technique

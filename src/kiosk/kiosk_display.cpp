@@ -1,10 +1,9 @@
 #include "kiosk/kiosk_display.hpp"
 
-#include <cstdio>
-
 #include "gl/gl.hpp"
 #include "gl/objects.hpp"
 #include "render/renderer.hpp"
+#include "setup/settings_resolver.hpp"
 
 namespace skin {
 namespace {
@@ -54,16 +53,14 @@ bool parseOutputChoice(const std::string& text, OutputChoice* out, std::string* 
   const std::size_t at = rest.find('@');
   out->kms_spec.connector = rest.substr(0, at);
   if (at != std::string::npos) {
-    const std::string size = rest.substr(at + 1);
-    int w = 0, h = 0;
-    char x = 0, extra = 0;
-    if (std::sscanf(size.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X') ||
-        w < 1 || h < 1 || w > 16384 || h > 16384) {
-      *error = "--output " + text + ": '" + size + "' is not WIDTHxHEIGHT (e.g. 1920x1080)";
+    const std::string size_text = rest.substr(at + 1);
+    ImageSize size;
+    if (!parseImageSize(size_text, &size)) {
+      *error = "--output " + text + ": '" + size_text + "' is not WIDTHxHEIGHT (e.g. 1920x1080)";
       return false;
     }
-    out->kms_spec.width = w;
-    out->kms_spec.height = h;
+    out->kms_spec.width = size.width;
+    out->kms_spec.height = size.height;
   }
   return true;
 }

@@ -9,12 +9,11 @@
 #include <cstring>
 #include <iomanip>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <thread>
 
-#include "config/board_catalog.hpp"
 #include "config/board_config.hpp"
-#include "control/quality_switch.hpp"
 #include "control/scripted_line_source.hpp"
 #include "gl/capabilities.hpp"
 #include "gl/gl.hpp"
@@ -25,6 +24,8 @@
 #include "kiosk/kiosk_stats.hpp"
 #include "render/camera_rig.hpp"
 #include "scene/input_error.hpp"
+#include "setup/bad_option.hpp"
+#include "setup/quality_selection.hpp"
 #include "setup/settings_resolver.hpp"
 
 namespace skin {
@@ -32,21 +33,13 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-class BadInput : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
 RenderSettings settingsFor(const BoardConfig& board, const std::string& preset,
                            const KioskDisplay& display) {
-  RenderSettings s;
-  applyBoard(board, &s);
-  applyPreset(board.preset(preset), &s);
+  SettingsOverrides overrides;
   if (display.width() > 0) {  // on a screen, frames are the mode's size
-    s.width = display.width();
-    s.height = display.height();
+    overrides.size = ImageSize{display.width(), display.height()};
   }
-  return s;
+  return resolveRenderSettings(board, preset, overrides);
 }
 
 std::string fixed(double value, int digits) {
@@ -71,7 +64,7 @@ class KioskLoop {
     try {
       prepare();
       bringUp(/*first=*/true);
-    } catch (const BadInput& e) {
+    } catch (const BadOption& e) {
       log(std::string("skinrender: ") + e.what());
       return 2;
     } catch (const ConfigError& e) {
@@ -105,24 +98,23 @@ class KioskLoop {
 
   void prepare() {
     std::string error;
-    if (!parseOutputChoice(o_.output, &output_, &error)) throw BadInput(error);
-    board_ = resolveBoardConfig(o_.board);
-    if (!o_.quality.empty()) board_.preset(o_.quality);
+    if (!parseOutputChoice(o_.output, &output_, &error)) throw BadOption(error);
+    board_ = loadBoard(o_.board, qualityRequest());
     if (!o_.pose_script.empty()) {
       try {
         poses_ = loadPoseScript(o_.pose_script);
       } catch (const std::invalid_argument& e) {
-        throw BadInput(std::string("--pose-script ") + e.what());
+        throw BadOption(std::string("--pose-script ") + e.what());
       }
     }
     if (o_.dump_every > 0) {
       struct stat info {};
       if (stat(o_.dump_dir.c_str(), &info) != 0 && mkdir(o_.dump_dir.c_str(), 0755) != 0) {
-        throw BadInput("--dump-every " + o_.dump_dir + ": cannot create (" + std::strerror(errno) +
-                       ")");
+        throw BadOption("--dump-every " + o_.dump_dir + ": cannot create (" + std::strerror(errno) +
+                        ")");
       }
       if (stat(o_.dump_dir.c_str(), &info) != 0 || !S_ISDIR(info.st_mode)) {
-        throw BadInput("--dump-every " + o_.dump_dir + ": not a directory");
+        throw BadOption("--dump-every " + o_.dump_dir + ": not a directory");
       }
       dumper_ = std::make_unique<FrameDumper>(o_.dump_dir, o_.keep);
     }
@@ -138,40 +130,26 @@ class KioskLoop {
     openSwitch(switchSourceFor(board_));
   }
 
-  // Where `board`'s quality switch is read from: null when none is (--quality, or no switch
-  // wired). Throws before the switch in use is touched, so a refused reload keeps it.
+  QualityRequest qualityRequest() const { return {o_.quality, o_.gpio_script}; }
+
+  // Throws before the switch in use is touched, so a refused reload keeps it.
   std::unique_ptr<GpioLineSource> switchSourceFor(const BoardConfig& board) {
-    if (!o_.quality.empty()) return nullptr;
-    if (o_.gpio_script.empty()) {
-      return board.quality_switch.enabled ? makeSystemLineSource() : nullptr;
-    }
-    if (!board.quality_switch.enabled) {
-      throw BadInput("--gpio-script " + o_.gpio_script + ": board " + board.name +
-                     " has no quality switch wired");
-    }
-    try {
-      return loadScriptedLineSource(o_.gpio_script, &switch_clock_);
-    } catch (const std::invalid_argument& e) {
-      throw BadInput(std::string("--gpio-script ") + e.what());
-    }
+    return qualitySwitchSourceFor(board, qualityRequest(), &switch_clock_);
   }
 
   // The preset: --quality, else the switch's position, else the board's default.
   void openSwitch(std::unique_ptr<GpioLineSource> source) {
-    quality_switch_.reset();  // releases the GPIO lines before they are requested again
-    preset_ = o_.quality.empty() ? board_.default_preset : board_.preset(o_.quality).name;
-    if (!source) return;
-    const std::int64_t start_ns = o_.gpio_script.empty() ? monotonicNowNs() : switch_clock_.nowNs();
-    quality_switch_ = std::make_unique<QualitySwitch>(board_, std::move(source), start_ns);
-    for (const auto& w : quality_switch_->takeWarnings()) warn(w);
-    preset_ = quality_switch_->currentPreset();
+    quality_.reset();  // releases the GPIO lines before they are requested again
+    quality_.emplace(board_, qualityRequest(), std::move(source), &switch_clock_);
+    for (const auto& w : quality_->takeWarnings()) warn(w);
+    preset_ = quality_->preset();
   }
 
   // A context, the board fitted to it, and a renderer at the current preset.
   void bringUp(bool first) {
     releaseGpu();
     attempts_.clear();
-    gpu_.display = openKioskDisplay(output_, o_.platform, &attempts_);
+    gpu_.display = openKioskDisplay(output_, platformFor(board_, o_.platform), &attempts_);
     gpu_.caps = detectCapabilities(gpu_.display->context());
     if (first) {
       log("skinrender: kiosk on " + std::string(gpu_.display->context().platformName()) + " (" +
@@ -192,7 +170,7 @@ class KioskLoop {
   // The board, lowered to what this context can run.
   std::vector<std::string> fitBoard() {
     fitted_ = board_;
-    return fitBoardToLimits(&fitted_, gpuLimitsOf(gpu_.caps));
+    return fitBoardToContext(&fitted_, gpu_.caps);
   }
 
   void buildRenderer() {
@@ -212,13 +190,13 @@ class KioskLoop {
 
   Clock::duration framePeriod() const {
     return std::chrono::duration_cast<Clock::duration>(
-        std::chrono::duration<double>(1.0 / std::max(board_.target_fps, 1)));
+        std::chrono::duration<double>(1.0 / frameRateHzOf(board_)));
   }
 
   // Simulated time: frames at the board's target_fps, counted from the last change of rate.
   double frameClockS(std::int64_t frame) const {
     return clock_origin_s_ +
-           static_cast<double>(frame - clock_origin_frame_) / std::max(board_.target_fps, 1);
+           static_cast<double>(frame - clock_origin_frame_) / frameRateHzOf(board_);
   }
 
   double motionTimeS(std::int64_t frame) const {
@@ -255,17 +233,15 @@ class KioskLoop {
   }
 
   void pollSwitch(std::int64_t frame) {
-    if (!quality_switch_) return;
     switch_clock_.setMs(frameClockS(frame) * 1000.0);
-    const std::int64_t now = o_.gpio_script.empty() ? monotonicNowNs() : switch_clock_.nowNs();
-    if (auto change = quality_switch_->pollPresetChange(now)) {
+    if (auto change = quality_->pollPresetChange()) {
       preset_ = *change;
       buildRenderer();
       ++report_->preset_changes;
       log("skinrender: frame " + std::to_string(frame) + ": quality switch selects preset " +
           preset_);
     }
-    for (const auto& w : quality_switch_->takeWarnings()) warn(w);
+    for (const auto& w : quality_->takeWarnings()) warn(w);
   }
 
   // SIGHUP. Whatever bad input can break is checked before the board in use is touched, so a
@@ -275,13 +251,12 @@ class KioskLoop {
     BoardConfig fresh;
     std::unique_ptr<GpioLineSource> source;
     try {
-      fresh = resolveBoardConfig(o_.board);
-      if (!o_.quality.empty()) fresh.preset(o_.quality);
+      fresh = loadBoard(o_.board, qualityRequest());
       source = switchSourceFor(fresh);
     } catch (const ConfigError& e) {
       warn(std::string("SIGHUP: ") + e.what() + "; keeping the board config in use");
       return;
-    } catch (const BadInput& e) {
+    } catch (const BadOption& e) {
       warn(std::string("SIGHUP: ") + e.what() + "; keeping the board config in use");
       return;
     }
@@ -465,7 +440,7 @@ class KioskLoop {
         (report_->stopped ? " (stopped by signal)" : " (frame limit)"));
     writeStats(static_cast<double>(report_->frames) / std::max(wall_s, 1e-9), total_);
     releaseGpu();
-    quality_switch_.reset();
+    quality_.reset();
   }
 
   const KioskOptions& o_;
@@ -479,8 +454,8 @@ class KioskLoop {
   std::unique_ptr<FrameDumper> dumper_;
   Scene scene_;
   std::size_t key_light_ = 0;
-  SimulatedClock switch_clock_;
-  std::unique_ptr<QualitySwitch> quality_switch_;
+  SimulatedClock switch_clock_;              // the --gpio-script's time: the frame clock
+  std::optional<QualitySelection> quality_;  // emplaced by prepare()
   std::vector<std::string> attempts_;
   GpuState gpu_;
   int width_ = 0;  // of the frames the renderer makes

@@ -5,6 +5,7 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 
 #include "platform/gl_context.hpp"
@@ -14,11 +15,11 @@
 namespace skin {
 
 struct KioskOptions {
-  std::string board = "generic-mesa";               // shipped name or file; re-read on SIGHUP
-  std::string quality;                              // preset; overrides the quality switch
-  std::string output = "headless";                  // headless | kms[:CONNECTOR[@WxH]]
-  PlatformChoice platform = PlatformChoice::kAuto;  // headless only
-  int dump_every = 0;                               // 0: no dumps
+  std::string board = "generic-mesa";      // shipped name or file; re-read on SIGHUP
+  std::string quality;                     // preset; overrides the quality switch
+  std::string output = "headless";         // headless | kms[:CONNECTOR[@WxH]]
+  std::optional<PlatformChoice> platform;  // headless; unset: the board's egl_platform
+  int dump_every = 0;                      // 0: no dumps
   std::string dump_dir;
   int keep = 10;
   std::int64_t frames = 0;  // 0: until a signal

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "base/atomic_file.hpp"  // writeFileAtomically, for the stats file
+
 namespace skin {
 
 // Frame times in 0.1 ms bins up to 2 s (one overflow bin past that): percentiles without keeping
@@ -30,9 +32,5 @@ class FrameTimeHistogram {
 
 // Resident set size from /proc/self/statm, in bytes (0 where unreadable).
 std::size_t residentBytes();
-
-// Writes `text` to `path` through `path.tmp` + rename, checking every write; false with the
-// reason in *error (the previous file stays as it was).
-bool writeFileAtomically(const std::string& path, const std::string& text, std::string* error);
 
 }  // namespace skin

@@ -1,11 +1,55 @@
 #include "setup/settings_resolver.hpp"
 
+#include <cstdio>
 #include <iostream>
 
+#include "config/board_catalog.hpp"
 #include "scene/default_head.hpp"
 #include "scene/gltf_loader.hpp"
+#include "setup/bad_option.hpp"
 
 namespace skin {
+
+bool parseImageSize(const std::string& text, ImageSize* size) {
+  int w = 0, h = 0;
+  char x = 0, extra = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X') ||
+      w < 1 || h < 1 || w > 16384 || h > 16384) {
+    return false;
+  }
+  *size = {w, h};
+  return true;
+}
+
+int frameRateHzOf(const BoardConfig& board) {
+  return board.target_fps > 0 ? board.target_fps : kDefaultFrameRateHz;
+}
+
+BoardConfig loadBoard(const std::string& name_or_file, const QualityRequest& quality) {
+  BoardConfig board = resolveBoardConfig(name_or_file);
+  if (!quality.preset.empty()) board.preset(quality.preset);  // throws naming the presets
+  return board;
+}
+
+PlatformChoice platformFor(const BoardConfig& board, std::optional<PlatformChoice> requested) {
+  if (requested) return *requested;
+  switch (board.egl_platform) {
+    case EglPlatformPreference::kEgl:
+      return PlatformChoice::kEgl;
+    case EglPlatformPreference::kOsmesa:
+      return PlatformChoice::kOsMesa;
+    case EglPlatformPreference::kAuto:
+      break;
+  }
+  return PlatformChoice::kAuto;
+}
+
+BoardSetup resolveBeforeContext(const SetupRequest& request) {
+  BoardSetup setup;
+  setup.board = loadBoard(request.board, request.quality);
+  setup.platform = platformFor(setup.board, request.platform);
+  return setup;
+}
 
 GpuLimits gpuLimitsOf(const GlCapabilities& caps) {
   GpuLimits limits;
@@ -13,6 +57,59 @@ GpuLimits gpuLimitsOf(const GlCapabilities& caps) {
   limits.float_render_targets = caps.half_float_render_targets;
   limits.renderer = caps.renderer;
   return limits;
+}
+
+std::vector<std::string> fitBoardToContext(BoardConfig* board, const GlCapabilities& caps) {
+  return fitBoardToLimits(board, gpuLimitsOf(caps));
+}
+
+RenderSettings resolveRenderSettings(const BoardConfig& board, const std::string& preset_name,
+                                     const SettingsOverrides& overrides) {
+  RenderSettings s;
+  applyBoard(board, &s);
+  applyPreset(board.preset(preset_name), &s);
+  const SettingsOverrides& o = overrides;
+  if (o.technique) s.technique = *o.technique;
+  if (o.size) {
+    s.width = o.size->width;
+    s.height = o.size->height;
+  }
+  if (o.light_map_size) s.light_map_size = *o.light_map_size;
+  if (o.light_map_format) s.light_map_format = *o.light_map_format;
+  if (o.blur_passes) s.blur_passes = *o.blur_passes;
+  if (o.poisson_taps) s.poisson_taps = *o.poisson_taps;
+  if (o.shadow_map_size) s.shadow_map_size = *o.shadow_map_size;
+  if (o.dilation) s.dilation = *o.dilation;
+  if (o.blur_radius_scale) s.blur_radius_scale = *o.blur_radius_scale;
+  if (o.cull) s.cull = *o.cull;
+  return s;
+}
+
+void checkSettingsFitContext(const RenderSettings& settings, const GlCapabilities& caps) {
+  if (settings.light_map_size > caps.max_texture_size) {
+    throw BadOption("--lightmap " + std::to_string(settings.light_map_size) +
+                    ": larger than this context's GL_MAX_TEXTURE_SIZE " +
+                    std::to_string(caps.max_texture_size));
+  }
+  if (settings.shadow_map_size > caps.max_texture_size) {
+    throw BadOption("--shadow-map " + std::to_string(settings.shadow_map_size) +
+                    ": larger than GL_MAX_TEXTURE_SIZE " + std::to_string(caps.max_texture_size));
+  }
+  if (settings.width > caps.max_renderbuffer_size || settings.height > caps.max_renderbuffer_size) {
+    throw BadOption("--size " + std::to_string(settings.width) + "x" +
+                    std::to_string(settings.height) + ": larger than GL_MAX_RENDERBUFFER_SIZE " +
+                    std::to_string(caps.max_renderbuffer_size));
+  }
+}
+
+ContextSetup resolveForContext(BoardSetup before, const SetupRequest& request,
+                               const GlCapabilities& caps, const SimulatedClock* script_clock) {
+  BoardConfig board = std::move(before.board);
+  std::vector<std::string> warnings = fitBoardToContext(&board, caps);
+  QualitySelection quality = openQualitySelection(board, request.quality, script_clock);
+  for (std::string& w : quality.takeWarnings()) warnings.push_back(std::move(w));
+  RenderSettings settings = resolveRenderSettings(board, quality.preset(), request.overrides);
+  return {std::move(board), std::move(quality), settings, std::move(warnings)};
 }
 
 Scene loadSceneOrDefault(const std::string& path, const std::string& sidecar) {

@@ -1,0 +1,200 @@
+#include "bench/bench_report.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+namespace skin {
+namespace {
+
+std::string joinRatios(const std::vector<double>& values, const char* separator) {
+  std::string s;
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (i) s += separator;
+    s += formatNumber(values[i], 2);
+  }
+  return s;
+}
+
+double passMs(const BenchRow& row, const std::string& name) {
+  for (const PassMedian& p : row.passes) {
+    if (p.pass == name) return p.ms;
+  }
+  return std::nan("");
+}
+
+double blurTotalMs(const BenchRow& row) {
+  double total = 0;
+  for (const PassMedian& p : row.passes) {
+    if (p.pass.rfind("blur#", 0) == 0) total += p.ms;
+  }
+  return total;
+}
+
+}  // namespace
+
+std::string formatNumber(double v, int digits) {
+  if (std::isnan(v)) return "-";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.*f", digits, v);
+  return buf;
+}
+
+void printBenchTable(std::ostream& out, const BenchReport& report) {
+  char line[512];
+  const std::string ratio = "x_" + report.anchor;
+  std::snprintf(line, sizeof(line),
+                "%-14s %-14s %5s %-7s %2s %4s %9s %7s %7s %6s %4s %6s %8s %6s %s\n", "config",
+                "axis", "lmap", "format", "K", "taps", "frame_ms", ratio.substr(0, 7).c_str(),
+                "PSNR_dB", "RMSE", "max", "SSIM", "copy_ms", "fetch", "front");
+  out << line;
+  for (const BenchRow& r : report.rows) {
+    if (!r.ok()) {
+      std::snprintf(line, sizeof(line), "%-14s %-14s failed: %s\n", r.config.label.c_str(),
+                    r.config.axis.c_str(), r.error.c_str());
+      out << line;
+      continue;
+    }
+    std::snprintf(
+        line, sizeof(line), "%-14s %-14s %5d %-7s %2d %4d %9s %7s %7s %6s %4s %6s %8s %6s %s\n",
+        r.config.label.c_str(), r.config.axis.c_str(), r.light_map_size, r.light_map_format.c_str(),
+        r.blur_passes, r.taps_per_pass, formatNumber(r.frame_ms, 2).c_str(),
+        formatNumber(r.time_ratio, 3).c_str(), formatNumber(r.errors.psnr_db, 2).c_str(),
+        formatNumber(r.errors.rmse, 2).c_str(), formatNumber(r.errors.max_abs_error, 0).c_str(),
+        formatNumber(r.errors.ssim, 4).c_str(), formatNumber(r.copy_ms, 3).c_str(),
+        formatNumber(medianOf(r.fetch_ratios), 2).c_str(), r.on_front ? "*" : "");
+    out << line;
+  }
+}
+
+std::string benchCsv(const BenchReport& report) {
+  std::ostringstream out;
+  out << "config,axis,technique,light_map_size,light_map_format,blur_passes,taps_per_pass,"
+         "frame_ms,cpu_ms,time_ratio_vs_"
+      << report.anchor
+      << ",psnr_db,rmse,max_abs_error,ssim,head_pixels,shadow_ms,irradiance_ms,blur_ms,"
+         "final_ms,copy_ms,copy_cpu_finish_ms,covered_fraction,fetch_ratios,render_target_bytes,on_"
+         "front,error\n";
+  for (const BenchRow& r : report.rows) {
+    std::string error = r.error;
+    for (char& c : error) {
+      if (c == '"') c = '\'';
+    }
+    out << '"' << r.config.label << "\"," << r.config.axis << ','
+        << techniqueName(r.config.settings.technique) << ',' << r.light_map_size << ','
+        << r.light_map_format << ',' << r.blur_passes << ',' << r.taps_per_pass << ','
+        << formatNumber(r.frame_ms, 4) << ',' << formatNumber(r.cpu_ms, 4) << ','
+        << formatNumber(r.time_ratio, 4) << ',' << formatNumber(r.errors.psnr_db, 4) << ','
+        << formatNumber(r.errors.rmse, 4) << ',' << formatNumber(r.errors.max_abs_error, 0) << ','
+        << formatNumber(r.errors.ssim, 5) << ',' << r.errors.pixels << ','
+        << formatNumber(passMs(r, "shadow"), 4) << ',' << formatNumber(passMs(r, "irradiance"), 4)
+        << ',' << formatNumber(blurTotalMs(r), 4) << ',' << formatNumber(passMs(r, "final"), 4)
+        << ',' << formatNumber(r.copy_ms, 4) << ',' << formatNumber(r.copy_cpu_ms, 4) << ','
+        << formatNumber(r.covered_fraction, 4) << ",\"" << joinRatios(r.fetch_ratios, ";") << "\","
+        << r.render_target_bytes << ',' << (r.on_front ? 1 : 0) << ",\"" << error << "\"\n";
+  }
+  return out.str();
+}
+
+std::string benchJson(const BenchReport& report) {
+  auto num = [](double v) -> nlohmann::json {
+    if (std::isnan(v)) return nullptr;
+    if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+    return v;
+  };
+  nlohmann::json rows = nlohmann::json::array();
+  nlohmann::json front = nlohmann::json::array();
+  for (const BenchRow& r : report.rows) {
+    const RenderSettings& s = r.config.settings;
+    nlohmann::json passes = nlohmann::json::object();
+    for (const PassMedian& p : r.passes) passes[p.pass] = num(p.ms);
+    nlohmann::json ratios = nlohmann::json::array();
+    for (double v : r.fetch_ratios) ratios.push_back(num(v));
+    rows.push_back({
+        {"config", r.config.label},
+        {"axis", r.config.axis},
+        {"settings",
+         {{"technique", techniqueName(s.technique)},
+          {"light_map_size", s.light_map_size},
+          {"light_map_format", lightMapFormatPreferenceName(s.light_map_format)},
+          {"blur_passes", s.blur_passes},
+          {"poisson_taps", s.poisson_taps},
+          {"shadow_map_size", s.shadow_map_size},
+          {"dilation", s.dilation},
+          {"hair_shadows", s.hair_shadows}}},
+        {"error", r.error},
+        {"light_map_size", r.light_map_size},
+        {"light_map_format", r.light_map_format},
+        {"blur_passes", r.blur_passes},
+        {"taps_per_pass", r.taps_per_pass},
+        {"median_frame_ms", num(r.frame_ms)},
+        {"median_cpu_ms", num(r.cpu_ms)},
+        {"time_ratio_vs_anchor", num(r.time_ratio)},
+        {"median_pass_ms", passes},
+        {"errors",
+         {{"psnr_db", num(r.errors.psnr_db)},
+          {"rmse", num(r.errors.rmse)},
+          {"max_abs_error", num(r.errors.max_abs_error)},
+          {"ssim", num(r.errors.ssim)},
+          {"pixels", r.errors.pixels}}},
+        {"copy_1tap_ms", num(r.copy_ms)},
+        {"copy_1tap_cpu_finish_ms", num(r.copy_cpu_ms)},
+        {"fetch_ratios", ratios},
+        {"covered_fraction", num(r.covered_fraction)},
+        {"render_target_bytes", r.render_target_bytes},
+        {"on_pareto_front", r.on_front},
+    });
+    if (r.on_front) front.push_back(r.config.label);
+  }
+  const nlohmann::json j = {
+      {"board", report.board},
+      {"anchor", report.anchor},
+      {"platform", report.platform},
+      {"gl_renderer", report.gl_renderer},
+      {"gl_version", report.gl_version},
+      {"timing_method", report.timing_method},
+      {"size", {report.width, report.height}},
+      {"frames", report.frames},
+      {"warmup", report.warmup},
+      {"quick", report.quick},
+      {"reference",
+       {{"spacing_mm", report.reference_spacing_mm},
+        {"compute_seconds", report.reference_compute_s},
+        {"from_cache", report.reference_from_cache},
+        {"head_pixels", report.head_pixels}}},
+      {"anchor_remeasured_at_end_ms", num(report.anchor_end_ms)},
+      {"notes", report.notes},
+      {"pareto_front", front},
+      {"seconds", report.seconds},
+      {"rows", rows},
+  };
+  return j.dump(2) + "\n";
+}
+
+void printBenchSummary(std::ostream& out, const BenchReport& report) {
+  out << "skinrender bench: board " << report.board << ", " << report.width << "x" << report.height
+      << ", " << report.frames << " frames after " << report.warmup << " warm-up, GL_RENDERER "
+      << report.gl_renderer << " (" << report.gl_version << "), timing " << report.timing_method
+      << "\n";
+  out << "reference: " << report.reference_spacing_mm << " mm spacing, " << report.head_pixels
+      << " head pixels, " << (report.reference_from_cache ? "from the cache" : "computed") << " ("
+      << formatNumber(report.reference_compute_s, 1) << " s to compute)\n";
+  printBenchTable(out, report);
+  out << "x_" << report.anchor << ": frame time / " << report.anchor
+      << "'s, same run; fetch: median over blur passes of pass time / (taps x 1-tap "
+         "copy time); *: on the Pareto front of (frame time, PSNR)\n";
+  if (report.anchor_row >= 0) {
+    const double first = report.rows[report.anchor_row].frame_ms;
+    out << report.anchor
+        << " measured again after the sweep: " << formatNumber(report.anchor_end_ms, 2)
+        << " ms (first " << formatNumber(first, 2) << " ms, drift "
+        << formatNumber(100.0 * (report.anchor_end_ms / first - 1.0), 1) << "%)\n";
+  }
+  for (const auto& n : report.notes) out << "note: " << n << "\n";
+  out << "sweep took " << formatNumber(report.seconds, 1) << " s\n";
+}
+
+}  // namespace skin
