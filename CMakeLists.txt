@@ -121,7 +121,7 @@ skin_layer(skin_base src/base DEPS PkgConfig::STB)
 skin_layer(skin_gl src/gl SOURCES ${SKIN_SHADER_CPP} DEPS skin_glad glm::glm)
 
 # scene: meshes, the built-in head, glTF loading (tinygltf) and writing.
-skin_layer(skin_scene src/scene DEPS skin_base glm::glm TinyGLTF::TinyGLTF PkgConfig::STB
+skin_layer(skin_scene src/scene DEPS skin_base glm::glm TinyGLTF::TinyGLTF
                                      nlohmann_json::nlohmann_json)
 
 # config: board files, quality presets and RenderSettings. The shipped board_configs/*.json are

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The numbers issue 5's closing note asks for, from one run: frame time and light-map memory of
+# The presets' costs from one run: frame time and light-map memory of
 # each generic-mesa preset at 800x480, and scripted quality-switch sequences applied to running
 # renders (the frames at which each change took effect).
 #

@@ -1,4 +1,4 @@
-# The kiosk (issue 7): pose-script interpolation (no GL), and the headless loop itself: a soak
+# src/kiosk: pose-script interpolation (no GL), and the headless loop itself: a soak
 # with preset switching and LOD crossings, dump faults, recovery, SIGTERM and SIGHUP (GL).
 skin_add_test(test_kiosk GL SOURCES test_kiosk.cpp LIBS skin_kiosk)
 

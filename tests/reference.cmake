@@ -1,4 +1,4 @@
-# The CPU reference renderer and the image metrics (issue 6): CPU only, no GL context.
+# src/reference: the CPU reference renderer and the image metrics. CPU only, no GL context.
 skin_add_test(test_bvh SOURCES test_bvh.cpp LIBS skin_reference)
 skin_add_test(test_surface_diffusion SOURCES test_surface_diffusion.cpp LIBS skin_reference)
 skin_add_test(test_reference SOURCES test_reference.cpp LIBS skin_reference)

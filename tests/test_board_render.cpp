@@ -1,4 +1,4 @@
-// Board configs through the renderer on the live context (issue 5): every shipped board renders
+// Board configs through the renderer on the live context: every shipped board renders
 // every preset it ships; switching presets every few frames, through the quality switch's own
 // debounce path, releases every GL object and keeps resident memory flat; and a board whose
 // switch cannot be opened (no GPIO chip here) warns once, keeps its default preset and renders.

@@ -11,6 +11,7 @@
 
 #include "base/image_io.hpp"
 #include "platform/gl_context.hpp"
+#include "platform/gpio/line_source.hpp"
 
 namespace skin {
 namespace {
@@ -193,3 +194,21 @@ TEST(Cli, UnwritableOutputIsAClearError) {
 
 }  // namespace
 }  // namespace skin
+
+// The build links one libgpiod (1.6 or 2.x, or none): gpio-check and --stats-json name the one
+// this binary loaded, so a board integrator can tell which switch backend a package carries.
+TEST(Cli, GpioCheckAndStatsJsonNameTheGpioBackend) {
+  const std::string backend = gpioBackendName();
+  const CliRun check = runCli("gpio-check --board generic-mesa");
+  EXPECT_EQ(check.exit_code, 0) << check.output;
+  EXPECT_NE(check.output.find("gpio backend: " + backend + "\n"), std::string::npos)
+      << check.output;
+  const std::string stats = tempPath("gpio.json"), png = tempPath("gpio.png");
+  const CliRun r = runCli("render --size 64x48 --lightmap 128 --frames 1 --out " + png +
+                          " --stats-json " + stats);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::ifstream in(stats);
+  EXPECT_EQ(nlohmann::json::parse(in)["gpio_backend"], backend);
+  std::filesystem::remove(stats);
+  std::filesystem::remove(png);
+}

@@ -1,4 +1,4 @@
-// Numerical stability at the extremes (issue 6): every case renders whole frames and checks
+// Numerical stability at the extremes: every case renders whole frames and checks
 // that the light map holds no NaN or Inf, that the final image is sane (opaque, background
 // where nothing is drawn), and the property the extreme is about.
 #include <gtest/gtest.h>
@@ -447,7 +447,7 @@ TEST_F(ExtremesTest, LightIntensitiesZeroTinyAndHugeInBothFormats) {
       // Head-on quad: irradiance = intensity on every texel.
       const Frame quad = render(caps(), quadScene(0.02f, test::light({0, 0, 1}, intensity)), s);
       // !!! BUG (RGBA16F, intensity 1e5): the irradiance pass stores 1e5 into a half-float
-      // target, whose largest value is 65504, and gets +Inf; see the report / issue 6 notes.
+      // target, whose largest value is 65504, and gets +Inf.
       EXPECT_TRUE(allFinite(quad.light_map));
       EXPECT_TRUE(saneImage(quad.image, false));
       const TexelStats q = stats(quad);

@@ -11,6 +11,7 @@
 #include "config/board_catalog.hpp"
 #include "config/board_config.hpp"
 #include "control/quality_switch.hpp"
+#include "platform/gpio/line_source.hpp"
 #include "setup/gpio_check.hpp"
 
 namespace {
@@ -32,7 +33,8 @@ int listBoards() {
 int gpioCheck(const std::string& board_name) {
   try {
     const skin::BoardConfig board = skin::resolveBoardConfig(board_name);
-    std::cout << skin::describeSwitchNow(board) << "\n";
+    std::cout << "gpio backend: " << skin::gpioBackendName() << "\n"
+              << skin::describeSwitchNow(board) << "\n";
     return 0;
   } catch (const skin::ConfigError& e) {
     std::cerr << "skinrender: " << e.what() << "\n";

@@ -6,18 +6,6 @@
 #include <iostream>
 #include <stdexcept>
 
-// stb_image with internal linkage (the scene library keeps its own private copy): PNG only.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wunused-function"
-#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
-#pragma GCC diagnostic ignored "-Wsign-compare"
-#pragma GCC diagnostic ignored "-Wimplicit-fallthrough"
-#define STB_IMAGE_STATIC
-#define STB_IMAGE_IMPLEMENTATION
-#define STBI_ONLY_PNG
-#include <stb_image.h>
-#pragma GCC diagnostic pop
-
 #include "base/image_io.hpp"
 #include "reference/image_metrics.hpp"
 #include "reference/reference_renderer.hpp"
@@ -28,16 +16,16 @@
 namespace skin {
 namespace {
 
-// An 8-bit PNG as RGBA, row 0 at the top.
+// An 8-bit PNG (or JPEG) as RGBA, row 0 at the top.
 std::vector<std::uint8_t> readPngRgba8(const std::string& path, int* width, int* height) {
-  int channels = 0;
-  stbi_uc* pixels = stbi_load(path.c_str(), width, height, &channels, 4);
-  if (!pixels) {
-    throw BadOption("--compare " + path + ": cannot read as PNG (" + stbi_failure_reason() + ")");
+  DecodedImage image;
+  std::string why;
+  if (!readPngOrJpegFile(path, 4, &image, &why)) {
+    throw BadOption("--compare " + path + ": cannot read as PNG (" + why + ")");
   }
-  std::vector<std::uint8_t> out(pixels, pixels + static_cast<std::size_t>(*width) * *height * 4);
-  stbi_image_free(pixels);
-  return out;
+  *width = image.width;
+  *height = image.height;
+  return std::move(image.pixels);
 }
 
 }  // namespace

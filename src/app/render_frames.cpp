@@ -6,6 +6,7 @@
 #include "app/stage_files.hpp"
 #include "gl/objects.hpp"
 #include "passes/blur_kernel.hpp"
+#include "platform/gpio/line_source.hpp"
 
 namespace skin {
 namespace {
@@ -98,6 +99,7 @@ void RenderFrames::renderFrame(int frame) {
   }
   nlohmann::json record = {{"frame", frame},
                            {"preset", setup_.quality.preset()},
+      {"gpio_backend", gpioBackendName()},
                            {"light_map_size", renderer_->plan().light_map_size},
                            {"render_target_bytes", renderer_->renderTargetBytes()},
                            {"lod", lodName(stats.lod)},

@@ -1,0 +1,15 @@
+# src/passes: the numbers behind the passes (CPU: the blur fit, a CPU model of the blur shader's
+# fp16 arithmetic, the pre-integrated LUT), then each pass on a real headless context (GL),
+# including the 1-tap copy pass that is the bench's fetch-rate yardstick and the C++ limits the
+# shaders get as defines.
+skin_add_test(test_blur_kernel SOURCES test_blur_kernel.cpp LIBS skin_render)
+skin_add_test(test_fp16_model SOURCES test_fp16_model.cpp LIBS skin_render)
+skin_add_test(test_preintegrated_lut SOURCES test_preintegrated_lut.cpp LIBS skin_render)
+skin_add_test(test_shader_log SOURCES test_shader_log.cpp LIBS skin_render)
+skin_add_test(test_shader_limits GL SOURCES test_shader_limits.cpp LIBS skin_passes)
+skin_add_test(test_irradiance_pass GL SOURCES test_irradiance_pass.cpp LIBS skin_render)
+skin_add_test(test_shadow_pass GL SOURCES test_shadow_pass.cpp LIBS skin_render)
+skin_add_test(test_hair_shadow_pass GL SOURCES test_hair_shadow_pass.cpp LIBS skin_render)
+skin_add_test(test_poisson_blur_pass GL SOURCES test_poisson_blur_pass.cpp LIBS skin_render)
+skin_add_test(test_final_pass GL SOURCES test_final_pass.cpp LIBS skin_render)
+skin_add_test(test_copy_pass GL SOURCES test_copy_pass.cpp LIBS skin_render)
