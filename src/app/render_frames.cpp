@@ -99,7 +99,7 @@ void RenderFrames::renderFrame(int frame) {
   }
   nlohmann::json record = {{"frame", frame},
                            {"preset", setup_.quality.preset()},
-      {"gpio_backend", gpioBackendName()},
+                           {"gpio_backend", gpioBackendName()},
                            {"light_map_size", renderer_->plan().light_map_size},
                            {"render_target_bytes", renderer_->renderTargetBytes()},
                            {"lod", lodName(stats.lod)},
