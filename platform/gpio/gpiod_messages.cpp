@@ -42,4 +42,22 @@ std::string chipWentAwayText(short revents) {
          "; chip removed while running?)";
 }
 
+EventFdState pollEventFd(int fd, const std::string& label, std::string* error) {
+  for (;;) {
+    pollfd pfd{fd, POLLIN, 0};
+    const int ready = poll(&pfd, 1, 0);
+    if (ready < 0) {
+      if (errno == EINTR) continue;
+      *error = label + ": poll on the event fd failed (" + errnoText(errno) + ")";
+      return EventFdState::kLost;
+    }
+    if (ready == 0) return EventFdState::kEmpty;
+    if (pfd.revents & (POLLERR | POLLHUP | POLLNVAL)) {
+      *error = label + ": " + chipWentAwayText(pfd.revents);
+      return EventFdState::kLost;
+    }
+    return EventFdState::kReady;
+  }
+}
+
 }  // namespace skin

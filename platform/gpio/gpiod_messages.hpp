@@ -22,4 +22,10 @@ std::string biasRejectedHint();
 // An event fd polled with POLLERR, POLLHUP or POLLNVAL in `revents`: the chip is gone.
 std::string chipWentAwayText(short revents);
 
+// A zero-timeout poll of a line's event fd, EINTR retried: kReady when an edge is queued (a read
+// will not block), kEmpty when none is, kLost with the reason in *error (prefixed by `label`)
+// when the poll failed or the chip went away. Both backends drain their queues this way.
+enum class EventFdState { kReady, kEmpty, kLost };
+EventFdState pollEventFd(int fd, const std::string& label, std::string* error);
+
 }  // namespace skin

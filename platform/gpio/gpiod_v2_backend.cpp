@@ -146,18 +146,9 @@ class GpiodV2LineSource : public GpioLineSource {
     for (size_t i = 0; i < lines_.size(); ++i) {
       // Drain what is queued; poll before every read because a read on an empty queue blocks.
       for (;;) {
-        pollfd pfd{lines_[i].fd, POLLIN, 0};
-        const int ready = poll(&pfd, 1, 0);
-        if (ready < 0) {
-          if (errno == EINTR) continue;
-          *error = lines_[i].label + ": poll on the event fd failed (" + errnoText(errno) + ")";
-          return false;
-        }
-        if (ready == 0) break;
-        if (pfd.revents & (POLLERR | POLLHUP | POLLNVAL)) {
-          *error = lines_[i].label + ": " + chipWentAwayText(pfd.revents);
-          return false;
-        }
+        const EventFdState state = pollEventFd(lines_[i].fd, lines_[i].label, error);
+        if (state == EventFdState::kLost) return false;
+        if (state == EventFdState::kEmpty) break;
         errno = 0;
         const int n = gpiod_line_request_read_edge_events(lines_[i].request.get(), events_.get(),
                                                           kEventBufferCapacity);
