@@ -192,9 +192,6 @@ TEST(Cli, UnwritableOutputIsAClearError) {
   EXPECT_NE(r.output.find("/nonexistent-dir/x.png"), std::string::npos) << r.output;
 }
 
-}  // namespace
-}  // namespace skin
-
 // The build links one libgpiod (1.6 or 2.x, or none): gpio-check and --stats-json name the one
 // this binary loaded, so a board integrator can tell which switch backend a package carries.
 TEST(Cli, GpioCheckAndStatsJsonNameTheGpioBackend) {
@@ -212,3 +209,6 @@ TEST(Cli, GpioCheckAndStatsJsonNameTheGpioBackend) {
   std::filesystem::remove(stats);
   std::filesystem::remove(png);
 }
+
+}  // namespace
+}  // namespace skin

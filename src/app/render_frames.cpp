@@ -99,7 +99,6 @@ void RenderFrames::renderFrame(int frame) {
   }
   nlohmann::json record = {{"frame", frame},
                            {"preset", setup_.quality.preset()},
-                           {"gpio_backend", gpioBackendName()},
                            {"light_map_size", renderer_->plan().light_map_size},
                            {"render_target_bytes", renderer_->renderTargetBytes()},
                            {"lod", lodName(stats.lod)},
@@ -134,6 +133,7 @@ nlohmann::json RenderFrames::statsReport(const GlContext& context) const {
       {"platform", context.platformName()},
       {"board", setup_.board.name},
       {"preset", setup_.quality.preset()},
+      {"gpio_backend", gpioBackendName()},
       {"platform_detail", context.detail()},
       {"gl_renderer", caps_.renderer},
       {"gl_version", caps_.version},
