@@ -42,6 +42,11 @@ std::string chipWentAwayText(short revents) {
          "; chip removed while running?)";
 }
 
+std::string eventReadFailedText(const std::string& label, const char* call, int err) {
+  return label + ": cannot read events (" + call + ": " + errnoText(err) +
+         (err == ENODEV ? "; chip removed while running" : "") + ")";
+}
+
 EventFdState pollEventFd(int fd, const std::string& label, std::string* error) {
   for (;;) {
     pollfd pfd{fd, POLLIN, 0};

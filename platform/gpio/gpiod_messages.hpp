@@ -22,6 +22,10 @@ std::string biasRejectedHint();
 // An event fd polled with POLLERR, POLLHUP or POLLNVAL in `revents`: the chip is gone.
 std::string chipWentAwayText(short revents);
 
+// `call` (the library's event read) failed with `err` on the line `label`; ENODEV says the chip
+// was removed.
+std::string eventReadFailedText(const std::string& label, const char* call, int err);
+
 // A zero-timeout poll of a line's event fd, EINTR retried: kReady when an edge is queued (a read
 // will not block), kEmpty when none is, kLost with the reason in *error (prefixed by `label`)
 // when the poll failed or the chip went away. Both backends drain their queues this way.

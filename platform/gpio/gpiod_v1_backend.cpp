@@ -89,9 +89,7 @@ class GpiodV1LineSource : public GpioLineSource {
         errno = 0;
         const int n = gpiod_line_event_read_fd_multiple(lines_[i].fd, buf, 16);
         if (n < 0) {
-          *error = lines_[i].label +
-                   ": cannot read events (gpiod_line_event_read_fd_multiple: " + errnoText(errno) +
-                   (errno == ENODEV ? "; chip removed while running" : "") + ")";
+          *error = eventReadFailedText(lines_[i].label, "gpiod_line_event_read_fd_multiple", errno);
           return false;
         }
         for (int k = 0; k < n; ++k) {

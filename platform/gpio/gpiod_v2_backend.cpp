@@ -154,9 +154,7 @@ class GpiodV2LineSource : public GpioLineSource {
                                                           kEventBufferCapacity);
         if (n < 0) {
           const int err = errno ? errno : EIO;
-          *error = lines_[i].label +
-                   ": cannot read events (gpiod_line_request_read_edge_events: " + errnoText(err) +
-                   (err == ENODEV ? "; chip removed while running" : "") + ")";
+          *error = eventReadFailedText(lines_[i].label, "gpiod_line_request_read_edge_events", err);
           return false;
         }
         for (int k = 0; k < n; ++k) {
