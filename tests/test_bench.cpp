@@ -150,6 +150,26 @@ TEST(BenchSweep, AnchorsOnTheRichestPresetWhenThereIsNoHigh) {
 
 // --- The picture --------------------------------------------------------------------------
 
+// A diagonal of slope 1/2 from (1, 1) to (9, 5): Bresenham sets exactly one pixel per column,
+// both ends included, each within half a pixel of the true line; nothing else changes.
+TEST(PlotCanvas, LineSetsOnePixelPerColumnBetweenItsEnds) {
+  PlotCanvas canvas(12, 8, {255, 255, 255});
+  canvas.line(1, 1, 9, 5, {0, 0, 0});
+  int set = 0;
+  for (int y = 0; y < 8; ++y) {
+    for (int x = 0; x < 12; ++x) {
+      if (canvas.pixel(x, y).r != 0) continue;
+      ++set;
+      EXPECT_GE(x, 1);
+      EXPECT_LE(x, 9);
+      EXPECT_LE(std::abs(y - (1.0 + (x - 1) * 0.5)), 0.5) << x << "," << y;
+    }
+  }
+  EXPECT_EQ(set, 9);
+  EXPECT_EQ(canvas.pixel(1, 1).r, 0);
+  EXPECT_EQ(canvas.pixel(9, 5).r, 0);
+}
+
 TEST(PlotCanvas, EveryGlyphIsFiveBySevenAndTextLandsWhereAsked) {
   for (char c = '!'; c <= 'Z'; ++c) {
     const char* const* rows = bitmapGlyph(c);

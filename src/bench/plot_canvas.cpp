@@ -128,25 +128,6 @@ void PlotCanvas::line(int x0, int y0, int x1, int y1, Rgb c, int thickness) {
   }
 }
 
-void PlotCanvas::dashedLine(int x0, int y0, int x1, int y1, Rgb c, int dash) {
-  const int dx = std::abs(x1 - x0), sx = x0 < x1 ? 1 : -1;
-  const int dy = -std::abs(y1 - y0), sy = y0 < y1 ? 1 : -1;
-  int err = dx + dy;
-  for (int step = 0;; ++step) {
-    if ((step / dash) % 2 == 0) set(x0, y0, c);
-    if (x0 == x1 && y0 == y1) break;
-    const int e2 = 2 * err;
-    if (e2 >= dy) {
-      err += dy;
-      x0 += sx;
-    }
-    if (e2 <= dx) {
-      err += dx;
-      y0 += sy;
-    }
-  }
-}
-
 void PlotCanvas::disc(int cx, int cy, int radius, Rgb c) {
   for (int y = -radius; y <= radius; ++y) {
     for (int x = -radius; x <= radius; ++x) {

@@ -22,7 +22,6 @@ class PlotCanvas {
   void set(int x, int y, Rgb c);                         // ignores points outside
   void fillRect(int x0, int y0, int x1, int y1, Rgb c);  // inclusive corners, any order
   void line(int x0, int y0, int x1, int y1, Rgb c, int thickness = 1);
-  void dashedLine(int x0, int y0, int x1, int y1, Rgb c, int dash = 4);
   void disc(int cx, int cy, int radius, Rgb c);
   void ring(int cx, int cy, int radius, Rgb c, int thickness = 2);
   // Text in the 5x7 font, each glyph cell 6x8 pixels times `scale`; (x, y) is the top left.
