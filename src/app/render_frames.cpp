@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <iostream>
+#include <optional>
 
 #include "app/stage_files.hpp"
 #include "gl/objects.hpp"
@@ -86,10 +87,12 @@ void RenderFrames::stepOrbit(int frame) {
 }
 
 void RenderFrames::renderFrame(int frame) {
-  const bool last = frame + 1 == options_.frames;
-  StageFiles stage_files(options_.dump_dir);
-  const bool dump = last && !options_.dump_dir.empty();
-  const FrameStats stats = renderer_->renderFrame(dump ? &stage_files : nullptr);
+  // --dump-dir: the stages of the last frame only.
+  std::optional<StageFiles> stage_files;
+  if (frame + 1 == options_.frames && !options_.dump_dir.empty()) {
+    stage_files.emplace(options_.dump_dir);
+  }
+  const FrameStats stats = renderer_->renderFrame(stage_files ? &*stage_files : nullptr);
   nlohmann::json passes = nlohmann::json::array();
   std::map<std::string, int> seen;
   for (const PassTiming& p : stats.passes) {
