@@ -340,4 +340,11 @@ std::vector<DirectionalLight> defaultLightRig() {
   return {key, fill};
 }
 
+AmbientLight defaultAmbientLight() {
+  AmbientLight ambient;
+  ambient.sky_irradiance = {0.20f, 0.22f, 0.26f};
+  ambient.ground_irradiance = {0.09f, 0.075f, 0.06f};
+  return ambient;
+}
+
 }  // namespace skin

@@ -22,6 +22,8 @@ Scene makeDefaultHeadScene(const DefaultHeadOptions& options = {});
 // shadow-casting key from the upper left front and a dim, cool fill from the right, both
 // given in world space for a camera on +Z.
 std::vector<DirectionalLight> defaultLightRig();
+// The default rig's ambient: a dim, slightly blue sky above and a warm, darker ground below.
+AmbientLight defaultAmbientLight();
 
 // The head's surface: distance from the centre along unit direction `d`, in metres.
 float defaultHeadRadius(const glm::vec3& d);

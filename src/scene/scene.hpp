@@ -78,6 +78,25 @@ struct DirectionalLight {
   bool casts_shadow = false;
 };
 
+// Light from all around that no directional light accounts for: a sky above and a ground
+// below, each of uniform radiance. Its irradiance is exactly linear in the cosine to `up`
+// (a first-order spherical-harmonic environment), so shaders and the CPU reference evaluate
+// the same closed form. Unshadowed: the shadow map holds only the directional key.
+struct AmbientLight {
+  glm::vec3 sky_irradiance{0.0f};     // on a surface facing `up`, linear RGB
+  glm::vec3 ground_irradiance{0.0f};  // on a surface facing away from `up`
+  glm::vec3 up{0.0f, 1.0f, 0.0f};     // unit length, world space
+
+  bool isZero() const {
+    return sky_irradiance == glm::vec3(0.0f) && ground_irradiance == glm::vec3(0.0f);
+  }
+  // Irradiance on a surface of unit normal `n`.
+  glm::vec3 irradiance(const glm::vec3& n) const {
+    const float sky_weight = 0.5f + 0.5f * glm::dot(n, up);
+    return ground_irradiance + (sky_irradiance - ground_irradiance) * sky_weight;
+  }
+};
+
 struct Camera {
   glm::vec3 position{0.0f, 0.0f, 0.6f};
   glm::vec3 target{0.0f};
@@ -91,6 +110,7 @@ struct Scene {
   std::string name;
   std::vector<SceneObject> objects;
   std::vector<DirectionalLight> lights;
+  AmbientLight ambient;  // zero unless the scene or the default rig brings one
   Camera camera;
   // False: `camera` is a placeholder and the renderer frames worldBounds() itself.
   bool camera_from_file = false;
