@@ -4,7 +4,8 @@
 // light map's luminance (how much of that light's unshadowed irradiance survived), so no
 // second shadow lookup or shadow blur is needed. Objects without a light map (the plain
 // technique, the baseline a user would pick instead; eyes, teeth, hair) get direct Lambert
-// with the shadow map instead. Hair is alpha-blended over the rest.
+// with the shadow map instead, plus the sky/ground ambient (which the light map already holds
+// for skin draws). Hair is alpha-blended over the rest.
 precision highp float;
 precision highp sampler2DShadow;
 
@@ -89,6 +90,9 @@ void main() {
 
   vec3 irradiance = vec3(0.0);
   vec3 key_visibility = vec3(1.0);
+  // The ambient this point receives, occlusion applied: in the light map already for skin
+  // draws (the irradiance pass added it before the blur), added directly otherwise.
+  vec3 ambient = ambientIrradiance(n) * ambientOcclusion(v_uv0);
   if (u_use_light_map) {
     vec4 stored = texture(u_light_map, v_light_map_uv);
     // Normalise by coverage: at chart borders bilinear filtering mixes in gutter texels.
@@ -96,7 +100,8 @@ void main() {
     // The shadow caster's share of the blurred irradiance, over its unshadowed irradiance.
     if (u_shadow_light >= 0) {
       float unshadowed_key = 0.0;
-      float unshadowed_others = 0.0;
+      // The ambient is in the light map too, never shadowed: it is not the key's share.
+      float unshadowed_others = luminance(ambient);
       for (int i = 0; i < MAX_LIGHTS; ++i) {
         if (i >= u_light_count) break;
         float e = luminance(u_light_radiance[i]) * max(dot(n, u_light_direction[i]), 0.0);
@@ -130,6 +135,13 @@ void main() {
                          : vec3(max(n_dot_l, 0.0));
       irradiance += u_light_radiance[i] * visibility * diffuse;
     }
+    // No curvature lookup for the ambient, pre-integrated or not: its irradiance is a constant
+    // plus a term linear in N (first-order SH), with no terminator for scattering to soften.
+    // The profile's ring integral leaves the constant as it is and scales the linear term by
+    // the ring's mean cos(x) under the profile: for red 0.999 at r = 10 mm, 0.995 at 5 mm,
+    // 0.92 on the 1 mm rim of an ear (green and blue closer to 1), of half the sky-ground
+    // difference: not worth a texture fetch.
+    irradiance += ambient;
   }
 
   vec3 specular = vec3(0.0);

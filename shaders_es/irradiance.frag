@@ -1,8 +1,9 @@
 #version 300 es
 // Paper step 1 + 2: diffuse irradiance per light-map texel, the shadow-casting light dimmed
-// by the shadow map (and tinted by translucent hair). Stored premultiplied by coverage
-// (alpha = 1 where a chart covers the texel, cleared to 0 elsewhere) so the blur can tell
-// charts from gutters.
+// by the shadow map (and tinted by translucent hair), plus the unshadowed sky/ground ambient
+// scaled by the occlusion map, so the blur scatters the ambient like the rest. Stored
+// premultiplied by coverage (alpha = 1 where a chart covers the texel, cleared to 0 elsewhere)
+// so the blur can tell charts from gutters.
 precision highp float;
 precision highp sampler2DShadow;
 
@@ -30,5 +31,6 @@ void main() {
     vec3 visibility = (i == u_shadow_light) ? shadowTransmittance(v_shadow_coord) : vec3(1.0);
     irradiance += u_light_radiance[i] * visibility * n_dot_l;
   }
+  irradiance += ambientIrradiance(n) * ambientOcclusion(v_uv0);
   o_irradiance = storable(vec4(irradiance * u_encode_scale, 1.0));
 }

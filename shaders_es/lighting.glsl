@@ -14,6 +14,16 @@ uniform highp sampler2DShadow u_shadow_map;
 uniform bool u_has_hair_shadow;
 uniform mediump sampler2D u_hair_opacity;    // coloured opacity of hair, RGB, additive
 
+// Sky/ground ambient (scene.hpp's AmbientLight): irradiance linear in N.up, a first-order
+// spherical-harmonic environment. Unshadowed; zero sky and ground when the scene has none.
+uniform vec3 u_ambient_sky;     // on a surface facing u_ambient_up, linear
+uniform vec3 u_ambient_ground;  // on a surface facing away from it
+uniform vec3 u_ambient_up;      // head frame, unit length
+// glTF occlusionTexture: scales the ambient term only (the lights' occlusion is the shadow).
+uniform bool u_has_occlusion_map;
+uniform mediump sampler2D u_occlusion_map;  // linear, red channel
+uniform float u_occlusion_strength;
+
 uniform bool u_has_normal_map;
 uniform mediump sampler2D u_normal_map;
 uniform float u_normal_scale;
@@ -47,6 +57,18 @@ vec3 shadowTransmittance(vec4 shadow_coord) {
   vec3 t = vec3(texture(u_shadow_map, coord));
   if (u_has_hair_shadow) t *= clamp(vec3(1.0) - texture(u_hair_opacity, coord.xy).rgb, 0.0, 1.0);
   return t;
+}
+
+// The ambient irradiance on unit normal `n` (the same closed form as AmbientLight::irradiance).
+vec3 ambientIrradiance(vec3 n) {
+  float sky_weight = 0.5 + 0.5 * dot(n, u_ambient_up);
+  return u_ambient_ground + (u_ambient_sky - u_ambient_ground) * sky_weight;
+}
+
+// glTF's occlusion: 1 + strength * (sample - 1); 1 without a map.
+float ambientOcclusion(vec2 uv) {
+  if (!u_has_occlusion_map) return 1.0;
+  return 1.0 + u_occlusion_strength * (texture(u_occlusion_map, uv).r - 1.0);
 }
 
 float luminance(vec3 c) { return dot(c, vec3(0.2126, 0.7152, 0.0722)); }

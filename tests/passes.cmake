@@ -13,3 +13,5 @@ skin_add_test(test_hair_shadow_pass GL SOURCES test_hair_shadow_pass.cpp LIBS sk
 skin_add_test(test_poisson_blur_pass GL SOURCES test_poisson_blur_pass.cpp LIBS skin_render)
 skin_add_test(test_final_pass GL SOURCES test_final_pass.cpp LIBS skin_render)
 skin_add_test(test_copy_pass GL SOURCES test_copy_pass.cpp LIBS skin_render)
+# The sky/ground ambient through the irradiance and final passes and the renderer (GL).
+skin_add_test(test_ambient_light GL SOURCES test_ambient_light.cpp LIBS skin_render)

@@ -936,5 +936,46 @@ TEST_F(SharedAssets, BrokenFilesAreRefusedInOneLine) {
   }
 }
 
+// --- ambient -------------------------------------------------------------------------------
+
+// No lights in the file: the default rig's sky and ground come with its directional lights.
+TEST(GeneratedGltf, WithoutLightsTheSceneGetsTheDefaultAmbient) {
+  const LoadResult r = loadText(quad().gltfText());
+  const AmbientLight expect = defaultAmbientLight();
+  ASSERT_FALSE(expect.isZero());
+  EXPECT_EQ(r.scene.ambient.sky_irradiance, expect.sky_irradiance);
+  EXPECT_EQ(r.scene.ambient.ground_irradiance, expect.ground_irradiance);
+  EXPECT_EQ(r.scene.ambient.up, expect.up);
+}
+
+// A file that brings its own lights (scene extras skin_lights) gets no ambient on top.
+TEST(GeneratedGltf, WithItsOwnLightsTheSceneKeepsAZeroAmbient) {
+  GltfFile f = quad();
+  f.doc["scenes"][0]["extras"]["skin_lights"] = {
+      {{"direction", {0.0, 0.6, 0.8}}, {"intensity", 2.0}, {"casts_shadow", true}}};
+  const LoadResult r = loadText(f.gltfText());
+  ASSERT_EQ(r.scene.lights.size(), 1u);
+  EXPECT_FLOAT_EQ(r.scene.lights[0].intensity, 2.0f);
+  EXPECT_TRUE(r.scene.ambient.isZero());
+}
+
+// Scene extras skin_ambient (what gltf_writer writes for a scene with an ambient) is read back,
+// with up normalised, and wins over the default; bad values are refused in one line.
+TEST(GeneratedGltf, ItsOwnAmbientIsReadAndCheckedAndWinsOverTheDefault) {
+  GltfFile f = quad();
+  f.doc["scenes"][0]["extras"]["skin_ambient"] = {
+      {"sky", {0.5, 0.25, 0.125}}, {"ground", {0.0, 0.1, 0.2}}, {"up", {0.0, 0.0, 2.0}}};
+  const LoadResult r = loadText(f.gltfText());
+  EXPECT_EQ(r.scene.ambient.sky_irradiance, glm::vec3(0.5f, 0.25f, 0.125f));
+  EXPECT_EQ(r.scene.ambient.ground_irradiance, glm::vec3(0.0f, 0.1f, 0.2f));
+  EXPECT_EQ(r.scene.ambient.up, glm::vec3(0.0f, 0.0f, 1.0f));
+  for (const char* bad : {R"({"sky": [-1, 0, 0]})", R"({"up": [0, 0, 0]})", R"({"ground": [1, 2]})",
+                          R"([1, 2, 3])"}) {
+    GltfFile g = quad();
+    g.doc["scenes"][0]["extras"]["skin_ambient"] = nlohmann::json::parse(bad);
+    EXPECT_MESSAGE([&] { loadText(g.gltfText()); }, "skin_ambient");
+  }
+}
+
 }  // namespace
 }  // namespace skin

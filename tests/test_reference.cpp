@@ -439,5 +439,105 @@ TEST(ReferenceRenderer, DISABLED_DefaultHeadAt800x480) {
               image.height, image.compute_seconds, image.surface_samples, covered);
 }
 
+// --- ambient ---------------------------------------------------------------------------------
+
+// A flat plane lit by the ambient alone, tilted against `up`: its irradiance is one constant,
+// which diffuses to itself away from the edges, so each pixel there is albedo times the closed
+// form ground + (sky - ground)(0.5 + 0.5 n.up), n = +z. No light: no specular.
+Scene ambientPlaneScene(const glm::vec3& up) {
+  Scene scene;
+  SceneObject plane;
+  plane.mesh = test::makePlaneMesh(0.08f, 8);
+  plane.material.base_color_factor = glm::vec4(0.5f, 0.4f, 0.3f, 1.0f);
+  scene.objects = {plane};
+  scene.ambient.sky_irradiance = {0.9f, 0.7f, 0.5f};
+  scene.ambient.ground_irradiance = {0.1f, 0.2f, 0.3f};
+  scene.ambient.up = up;
+  scene.camera.vertical_fov_deg = 10.0f;
+  return scene;
+}
+
+double closedFormAmbient(double sky, double ground, double n_dot_up) {
+  return ground + (sky - ground) * (0.5 + 0.5 * n_dot_up);
+}
+
+TEST(ReferenceRenderer, AmbientOnAFlatPlaneIsTheClosedForm) {
+  ReferenceOptions options;
+  options.width = options.height = 24;
+  options.sample_spacing_mm = 2.0;
+  options.use_cache = false;
+  const glm::dvec3 albedo(0.5, 0.4, 0.3), sky(0.9, 0.7, 0.5), ground(0.1, 0.2, 0.3);
+  for (const float degrees : {0.0f, 60.0f, 90.0f, 135.0f, 180.0f}) {
+    const float a = static_cast<float>(degrees * kPi / 180.0);
+    // Not unit length: the reference normalises `up` as the renderer does.
+    const Scene scene = ambientPlaneScene(2.0f * glm::vec3(0.0f, std::sin(a), std::cos(a)));
+    const ReferenceImage image = renderReference(scene, options);
+    const double n_dot_up = std::cos(static_cast<double>(a));
+    // The central 6x6 pixels see the middle 26 mm of the 80 mm plane, 27 mm from any edge:
+    // beyond the widest Gaussian's 3-sigma gather (8.2 mm).
+    for (int row = 9; row < 15; ++row) {
+      for (int x = 9; x < 15; ++x) {
+        const std::size_t i = static_cast<std::size_t>(row) * 24 + x;
+        ASSERT_EQ(image.mask[i], 255);
+        for (int c = 0; c < 3; ++c) {
+          const double expected = albedo[c] * closedFormAmbient(sky[c], ground[c], n_dot_up);
+          EXPECT_NEAR(image.linear_rgb[3 * i + c], expected, 1e-6 * expected)
+              << degrees << " deg, pixel " << x << ", " << row << " channel " << c;
+        }
+      }
+    }
+  }
+}
+
+// glTF's occlusion scales the ambient by 1 + strength (sample - 1) and leaves the light alone.
+TEST(ReferenceRenderer, OcclusionScalesTheAmbientOnly) {
+  ReferenceOptions options;
+  options.width = options.height = 24;
+  options.sample_spacing_mm = 2.0;
+  options.use_cache = false;
+  Scene scene = ambientPlaneScene({0.0f, 0.0f, 1.0f});  // the plane faces the sky: E = sky
+  DirectionalLight light;
+  light.direction = {0.0f, 0.0f, 1.0f};
+  light.intensity = 0.25f;
+  scene.lights = {light};
+  const ReferenceImage open = renderReference(scene, options);
+  // A 1x1 occlusion map of 51/255 = 0.2 at strength 0.5: the ambient keeps 1 + 0.5 (0.2 - 1).
+  scene.objects[0].material.occlusion_map = Image{1, 1, 1, {51}};
+  scene.objects[0].material.occlusion_strength = 0.5f;
+  const ReferenceImage occluded = renderReference(scene, options);
+  EXPECT_NE(referenceKey(scene, options), open.key);
+  const double kept = 1.0 + 0.5 * (51.0 / 255.0 - 1.0);
+  const glm::dvec3 albedo(0.5, 0.4, 0.3), sky(0.9, 0.7, 0.5);
+  for (int row = 9; row < 15; ++row) {
+    for (int x = 9; x < 15; ++x) {
+      const std::size_t i = static_cast<std::size_t>(row) * 24 + x;
+      for (int c = 0; c < 3; ++c) {
+        // What the occlusion took away is exactly albedo * sky * (1 - kept): the light's
+        // diffuse and the specular are in both images unchanged.
+        const double removed = open.linear_rgb[3 * i + c] - occluded.linear_rgb[3 * i + c];
+        EXPECT_NEAR(removed, albedo[c] * sky[c] * (1.0 - kept), 1e-6)
+            << "pixel " << x << ", " << row << " channel " << c;
+      }
+    }
+  }
+}
+
+// The cache must not hand back an image lit by another ambient.
+TEST(ReferenceRenderer, TheCacheKeyCoversTheAmbient) {
+  ReferenceOptions options;
+  Scene scene = ambientPlaneScene({0.0f, 1.0f, 0.0f});
+  const std::uint64_t base = referenceKey(scene, options);
+  scene.ambient.sky_irradiance.g += 0.01f;
+  const std::uint64_t sky = referenceKey(scene, options);
+  scene.ambient.ground_irradiance.b += 0.01f;
+  const std::uint64_t ground = referenceKey(scene, options);
+  scene.ambient.up = {0.0f, 0.0f, 1.0f};
+  const std::uint64_t up = referenceKey(scene, options);
+  EXPECT_NE(base, sky);
+  EXPECT_NE(sky, ground);
+  EXPECT_NE(ground, up);
+  EXPECT_NE(base, up);
+}
+
 }  // namespace
 }  // namespace skin

@@ -44,12 +44,17 @@ inline constexpr int kSource = 7;
 inline constexpr int kHairOpacity = 8;
 inline constexpr int kPreintegratedLut = 9;
 inline constexpr int kStageSum = 10;
+inline constexpr int kOcclusion = 11;
 }  // namespace unit
 
 struct MaterialTextures {
   const Texture2D* albedo = nullptr;
   const Texture2D* normal_map = nullptr;
   const Texture2D* specular_map = nullptr;
+  // glTF occlusionTexture (red channel, linear): scales the ambient term only, by
+  // 1 + occlusion_strength * (sample - 1), as glTF defines it.
+  const Texture2D* occlusion_map = nullptr;
+  float occlusion_strength = 1.0f;
   glm::vec4 base_color{1.0f};
   float normal_scale = 1.0f;
   float roughness = 0.35f;
@@ -71,6 +76,9 @@ struct MeshDraw {
   // Culled texture-space passes: only these triangles can hold texels the mask keeps (null:
   // all of the mesh).
   const TriangleSubset* facing_triangles = nullptr;
+  // Culled frames: triangles whose texels the cull pass keeps whatever their facing (thin,
+  // translucent skin, see render/view_culling.hpp). Null or empty: none.
+  const TriangleSubset* never_culled_triangles = nullptr;
 };
 
 struct Lighting {
@@ -78,6 +86,9 @@ struct Lighting {
   glm::vec3 direction[kMaxLights];  // head frame (= world orientation), towards the light
   glm::vec3 radiance[kMaxLights];   // colour * intensity
   int shadow_light = -1;
+  // Sky/ground light from all around, unshadowed, added wherever the lights are evaluated;
+  // `up` in the head frame (= world orientation), unit length. Zero: directional lights only.
+  AmbientLight ambient;
   const DepthTarget* shadow_map = nullptr;
   bool hair_shadow = false;  // the shadow map's colour attachment holds hair opacity
 };

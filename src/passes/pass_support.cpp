@@ -36,6 +36,9 @@ void setLightingUniforms(const Program& program, const Lighting& lighting) {
   program.set("u_has_hair_shadow", hair ? 1 : 0);
   program.set("u_hair_opacity", unit::kHairOpacity);
   if (hair) lighting.shadow_map->hairOpacity().bind(unit::kHairOpacity);
+  program.set("u_ambient_sky", lighting.ambient.sky_irradiance);
+  program.set("u_ambient_ground", lighting.ambient.ground_irradiance);
+  program.set("u_ambient_up", lighting.ambient.up);
 }
 
 void setMeshUniforms(const Program& program, const MeshDraw& draw) {
@@ -48,6 +51,10 @@ void setMeshUniforms(const Program& program, const MeshDraw& draw) {
   program.set("u_normal_map", unit::kNormalMap);
   program.set("u_normal_scale", m.normal_scale);
   if (m.normal_map) m.normal_map->bind(unit::kNormalMap);
+  program.set("u_has_occlusion_map", m.occlusion_map ? 1 : 0);
+  program.set("u_occlusion_map", unit::kOcclusion);
+  program.set("u_occlusion_strength", m.occlusion_strength);
+  if (m.occlusion_map) m.occlusion_map->bind(unit::kOcclusion);
 }
 
 }  // namespace skin

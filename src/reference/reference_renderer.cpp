@@ -22,7 +22,7 @@ namespace {
 namespace rs = reference_shading;
 
 // Bump when the algorithm changes what it computes, so old cache files stop matching.
-constexpr std::uint32_t kReferenceAlgorithmVersion = 3;  // 3: translucent hair
+constexpr std::uint32_t kReferenceAlgorithmVersion = 4;  // 4: ambient and its occlusion
 
 // Runs body(i) for i in [0, count) on `threads` threads, handing out chunks of `chunk`.
 template <typename Body>
@@ -143,9 +143,19 @@ struct ObjectShading {
   glm::dvec3 base_color{1.0};
   LinearTexture albedo;
   LinearTexture specular;
+  LinearTexture occlusion;  // glTF occlusionTexture: scales the ambient only
+  double occlusion_strength = 1.0;
   double roughness = 0.45;
   double specular_intensity = 0.35;
   bool skin = false;
+
+  // glTF's occlusion, 1 + strength · (sample − 1), as lighting.glsl's ambientOcclusion; zero
+  // derivatives sample the base level, as the surface samples (no pixel footprint) need.
+  double ambientOcclusion(const glm::dvec2& uv, const glm::dvec2& duv_dx = glm::dvec2(0.0),
+                          const glm::dvec2& duv_dy = glm::dvec2(0.0)) const {
+    if (occlusion.empty() || !std::isfinite(uv.x) || !std::isfinite(uv.y)) return 1.0;
+    return 1.0 + occlusion_strength * (occlusion.sample(uv, duv_dx, duv_dy).r - 1.0);
+  }
 };
 
 bool isFinitePoint(const glm::dvec2& uv) {
@@ -228,6 +238,8 @@ std::uint64_t referenceKey(const Scene& scene, const ReferenceOptions& options) 
     h.value(m.specular_intensity);
     hashImage(h, m.base_color);
     hashImage(h, m.specular_map);
+    hashImage(h, m.occlusion_map);
+    h.value(m.occlusion_strength);
   }
   h.value(scene.lights.size());
   for (const DirectionalLight& l : scene.lights) {
@@ -236,6 +248,9 @@ std::uint64_t referenceKey(const Scene& scene, const ReferenceOptions& options) 
     h.value(l.intensity);
     h.value(l.casts_shadow);
   }
+  h.value(scene.ambient.sky_irradiance);
+  h.value(scene.ambient.ground_irradiance);
+  h.value(scene.ambient.up);
   const Camera& c = scene.camera;
   h.value(c.position);
   h.value(c.target);
@@ -277,6 +292,10 @@ ReferenceImage renderReference(const Scene& scene, const ReferenceOptions& optio
     if (m.specular_map && !m.specular_map->empty()) {
       s.specular = LinearTexture(*m.specular_map, false);
     }
+    if (m.occlusion_map && !m.occlusion_map->empty()) {
+      s.occlusion = LinearTexture(*m.occlusion_map, false);
+    }
+    s.occlusion_strength = m.occlusion_strength;
     s.roughness = m.roughness;
     s.specular_intensity = m.specular_intensity;
     s.skin = scene.objects[o].role == MeshRole::kSkin;
@@ -345,7 +364,8 @@ ReferenceImage renderReference(const Scene& scene, const ReferenceOptions& optio
     const SurfaceHit hit = traced.surfacePoint(p.object, p.triangle, p.point.u, p.point.v);
     samples[i].position_mm = (hit.position - origin_m) * 1e3;
     samples[i].area_mm2 = p.point.area * 1e6;
-    samples[i].irradiance = traced.irradiance(hit, traced.shadingNormal(hit)).irradiance;
+    const double occlusion = shading[p.object].ambientOcclusion(traced.uv0(hit));
+    samples[i].irradiance = traced.irradiance(hit, traced.shadingNormal(hit), occlusion).irradiance;
   });
   placed = {};
   DiffusionOptions diffusion_options;
@@ -387,7 +407,8 @@ ReferenceImage renderReference(const Scene& scene, const ReferenceOptions& optio
       const glm::dvec2 uv = traced.uv0(hit);
       glm::dvec3 albedo = s.base_color;
       double rho_s = s.specular_intensity;
-      if (isFinitePoint(uv) && (!s.albedo.empty() || !s.specular.empty())) {
+      double occlusion = 1.0;
+      if (isFinitePoint(uv) && (!s.albedo.empty() || !s.specular.empty() || !s.occlusion.empty())) {
         // uv one pixel to the right and one down, on the plane of the hit triangle.
         const double x = static_cast<double>(i % static_cast<std::size_t>(width)) + 0.5;
         const double row = static_cast<double>(i / static_cast<std::size_t>(width)) + 0.5;
@@ -406,8 +427,11 @@ ReferenceImage renderReference(const Scene& scene, const ReferenceOptions& optio
         }
         if (!s.albedo.empty()) albedo *= s.albedo.sample(uv, duv_dx, duv_dy);
         if (!s.specular.empty()) rho_s *= s.specular.sample(uv, duv_dx, duv_dy).r;
+        occlusion = s.ambientOcclusion(uv, duv_dx, duv_dy);
       }
-      const SurfaceIrradiance e = traced.irradiance(hit, n);
+      // The ambient at the pixel with the pixel's occlusion: the delta Gaussians' share of
+      // skin (the wide ones gather the surface samples) and all of the rest's diffuse.
+      const SurfaceIrradiance e = traced.irradiance(hit, n, occlusion);
       const glm::dvec3 diffused =
           s.skin ? diffusion.diffusedIrradiance((hit.position - origin_m) * 1e3, e.irradiance)
                  : e.irradiance;
@@ -433,7 +457,8 @@ ReferenceImage renderReference(const Scene& scene, const ReferenceOptions& optio
       glm::dvec3 n = traced.shadingNormal(it->hit);
       const glm::dvec3 v = glm::normalize(eye - it->hit.position);
       if (glm::dot(n, v) < 0.0) n = -n;  // cards are seen from both sides
-      const SurfaceIrradiance e = traced.irradiance(it->hit, n);
+      const SurfaceIrradiance e =
+          traced.irradiance(it->hit, n, s.ambientOcclusion(traced.uv0(it->hit)));
       const glm::dvec3 hair = glm::dvec3(it->color) * e.irradiance +
                               specularOfAllLights(n, v, s.roughness, s.specular_intensity, e);
       const double alpha = std::clamp(it->color.a, 0.0, 1.0);

@@ -1,6 +1,8 @@
 // `skinrender reference`: a ground-truth image of a scene on the CPU in double precision.
-// Irradiance per surface point with ray-cast shadows, diffused over the surface with the
-// six-Gaussian skin profile (see surface_diffusion.hpp), then the final pass's camera, albedo,
+// Irradiance per surface point with ray-cast shadows (plus the scene's unshadowed sky/ground
+// ambient times the occlusion map, as the GPU's irradiance pass adds it), diffused over the
+// surface with the six-Gaussian skin profile (see surface_diffusion.hpp), then the final
+// pass's camera, albedo,
 // specular, tone map and sRGB encoding, so it compares with the GPU image pixel for pixel and
 // the difference measures only the diffusion model. Textures are sampled trilinearly from a mip
 // chain with the level from ray differentials, as the GPU's sampler does.
@@ -62,7 +64,8 @@ struct ReferenceImage {
 ReferenceImage renderReference(const Scene& scene, const ReferenceOptions& options = {});
 
 // FNV-1a over everything the image depends on: geometry, materials and their images, lights,
-// camera, size and the reference's own parameters (not threads or the cache directory).
+// ambient, camera, size and the reference's own parameters (not threads or the cache
+// directory).
 std::uint64_t referenceKey(const Scene& scene, const ReferenceOptions& options);
 
 // $XDG_CACHE_HOME/skin-es, else $HOME/.cache/skin-es, else empty (no cache).

@@ -68,6 +68,11 @@ ReferenceScene::ReferenceScene(const Scene& scene) : scene_(&scene) {
     l.casts_shadow = light.casts_shadow;
     lights_.push_back(l);
   }
+  ambient_.sky = glm::dvec3(scene.ambient.sky_irradiance);
+  ambient_.ground = glm::dvec3(scene.ambient.ground_irradiance);
+  const glm::dvec3 up(scene.ambient.up);
+  const double up_length = glm::length(up);
+  ambient_.up = up_length > 0.0 && std::isfinite(up_length) ? up / up_length : glm::dvec3(0.0);
 }
 
 BvhTriangle ReferenceScene::worldTriangle(std::uint32_t object, std::uint32_t triangle) const {
@@ -173,10 +178,11 @@ glm::dvec2 ReferenceScene::uv0(const SurfaceHit& hit) const {
          glm::dvec2(mesh.uv0[idx[1]]) * hit.u + glm::dvec2(mesh.uv0[idx[2]]) * hit.v;
 }
 
-SurfaceIrradiance ReferenceScene::irradiance(const SurfaceHit& hit,
-                                             const glm::dvec3& normal) const {
+SurfaceIrradiance ReferenceScene::irradiance(const SurfaceHit& hit, const glm::dvec3& normal,
+                                             double ambient_occlusion) const {
   SurfaceIrradiance result;
   result.visibility.assign(lights_.size(), 1.0);
+  result.irradiance = ambient_.irradiance(normal) * ambient_occlusion;
   for (std::size_t i = 0; i < lights_.size(); ++i) {
     const Light& light = lights_[i];
     const double n_dot_l = glm::dot(normal, light.direction);

@@ -24,7 +24,7 @@ struct SurfaceHit {
 };
 
 struct SurfaceIrradiance {
-  glm::dvec3 irradiance{0.0};      // Σ radiance · max(N·L, 0) · V
+  glm::dvec3 irradiance{0.0};      // Σ radiance · max(N·L, 0) · V + ambient(N) · occlusion
   std::vector<double> visibility;  // per light: 1 lit, 0 shadowed or facing away (casters),
                                    // the mean hair transmittance between (through hair);
                                    // always 1 for lights that cast no shadow
@@ -55,8 +55,10 @@ class ReferenceScene {
   glm::dvec2 uv0(const SurfaceHit& hit) const;
   // E at a surface point: every light, shadowed by ray casting towards it against all meshes
   // (from the point offset along the geometric normal, to the light's side) when it casts
-  // shadows.
-  SurfaceIrradiance irradiance(const SurfaceHit& hit, const glm::dvec3& normal) const;
+  // shadows, plus the scene's ambient, unshadowed, times `ambient_occlusion` (the material's
+  // glTF occlusion at the point, 1 without a map), as the irradiance and final passes add it.
+  SurfaceIrradiance irradiance(const SurfaceHit& hit, const glm::dvec3& normal,
+                               double ambient_occlusion = 1.0) const;
   // A point on object `object`'s triangle `triangle` at barycentrics (u, v).
   SurfaceHit surfacePoint(std::uint32_t object, std::uint32_t triangle, double u, double v) const;
 
@@ -72,6 +74,18 @@ class ReferenceScene {
   };
   const std::vector<Light>& lights() const { return lights_; }
 
+  // The scene's ambient in double precision, `up` normalised (zero for a zero-length input).
+  struct Ambient {
+    glm::dvec3 sky{0.0};
+    glm::dvec3 ground{0.0};
+    glm::dvec3 up{0.0};
+    // AmbientLight::irradiance's closed form.
+    glm::dvec3 irradiance(const glm::dvec3& n) const {
+      return ground + (sky - ground) * (0.5 + 0.5 * glm::dot(n, up));
+    }
+  };
+  const Ambient& ambient() const { return ambient_; }
+
  private:
   struct ObjectGeometry {
     std::vector<glm::dvec3> positions;  // world
@@ -84,6 +98,7 @@ class ReferenceScene {
   std::vector<std::uint32_t> triangle_object_;  // global triangle → object
   std::vector<std::uint32_t> triangle_local_;   // global triangle → triangle in its mesh
   std::vector<Light> lights_;
+  Ambient ambient_;
   std::vector<std::uint32_t> hair_object_;  // hair hierarchy's triangle → object
   std::vector<std::uint32_t> hair_local_;
   double ray_offset_m_ = 1e-6;

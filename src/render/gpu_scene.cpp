@@ -58,6 +58,11 @@ std::unique_ptr<GpuObject> uploadObject(const SceneObject& object, bool kernel_s
     gpu->specular_map = uploadImage(*m.specular_map, false, object.mesh.name + " specular map");
     gpu->material.specular_map = &gpu->specular_map;
   }
+  if (m.occlusion_map) {
+    gpu->occlusion_map = uploadImage(*m.occlusion_map, false, object.mesh.name + " occlusion");
+    gpu->material.occlusion_map = &gpu->occlusion_map;
+  }
+  gpu->material.occlusion_strength = m.occlusion_strength;
   gpu->material.alpha_cutoff = 0.0f;  // glTF OPAQUE ignores alpha; hair blends instead
   if (kernel_size_map && m.kernel_size_map && object.role == MeshRole::kSkin) {
     gpu->kernel_size_map =

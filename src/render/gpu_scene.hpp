@@ -21,6 +21,7 @@ struct GpuObject {
   Texture2D albedo;
   Texture2D normal_map;
   Texture2D specular_map;
+  Texture2D occlusion_map;
   Texture2D kernel_size_map;
   MeshRole role = MeshRole::kSkin;
   glm::dmat4 model{1.0};

@@ -55,7 +55,9 @@
 // landscape frame holds the whole bounding sphere) and camera_from_file stays false. With no
 // lights in the file (scene extras skin_lights), the scene gets defaultLightRig() turned
 // with the camera: the rig is given for a camera on +Z, so a file's camera looking from
-// elsewhere still sees the key light from its upper left front.
+// elsewhere still sees the key light from its upper left front. It also gets the rig's sky and
+// ground, defaultAmbientLight(), with the sky along glTF's +Y whatever the camera. A file that
+// brings its own lights keeps a zero ambient: its lights are all the light there is.
 //
 // Units: a scene whose largest extent is outside [min_extent_m, max_extent_m] was authored
 // in other units; it is rescaled (warning) or refused (UnitPolicy): by the power of ten

@@ -41,6 +41,7 @@ class GlbBuilder {
     for (const SceneObject& obj : scene.objects) gs.nodes.push_back(addObject(obj));
     if (options_.write_camera || scene.camera_from_file)
       gs.nodes.push_back(addCamera(scene.camera));
+    Value::Object extras;
     if (!scene.lights.empty()) {
       Value::Array lights;
       for (const DirectionalLight& l : scene.lights) {
@@ -49,8 +50,15 @@ class GlbBuilder {
                                              {"intensity", number(l.intensity)},
                                              {"casts_shadow", Value(l.casts_shadow)}}));
       }
-      gs.extras = Value(Value::Object{{"skin_lights", Value(lights)}});
+      extras["skin_lights"] = Value(lights);
     }
+    if (!scene.ambient.isZero()) {
+      extras["skin_ambient"] =
+          Value(Value::Object{{"sky", vec3Value(scene.ambient.sky_irradiance)},
+                              {"ground", vec3Value(scene.ambient.ground_irradiance)},
+                              {"up", vec3Value(scene.ambient.up)}});
+    }
+    if (!extras.empty()) gs.extras = Value(extras);
     model_.scenes.push_back(gs);
     model_.defaultScene = 0;
     model_.buffers[0].data = std::move(bytes_);

@@ -264,6 +264,37 @@ void readLights(const LoadContext& ctx, int scene_index, Scene& scene) {
   }
 }
 
+// Scene extras {"skin_ambient": {"sky": [r,g,b], "ground": [r,g,b], "up": [x,y,z]}}, as
+// gltf_writer writes it: irradiance per channel finite and >= 0, up a non-zero direction.
+void readAmbient(const LoadContext& ctx, int scene_index, Scene& scene) {
+  const json* ambient =
+      member(member(ctx.docEntry("scenes", scene_index), "extras"), "skin_ambient");
+  if (!ambient) return;
+  const std::string where = "scene " + std::to_string(scene_index) + " extras skin_ambient";
+  if (!ambient->is_object()) ctx.fail(where + " is not an object");
+  const auto vec3 = [&](const char* name, glm::vec3 fallback, bool irradiance) {
+    const json* j = member(ambient, name);
+    if (!j) return fallback;
+    if (!j->is_array() || j->size() != 3 || !(*j)[0].is_number() || !(*j)[1].is_number() ||
+        !(*j)[2].is_number()) {
+      ctx.fail(where + "." + name + ": expected an array of 3 numbers, got " + j->dump());
+    }
+    const glm::vec3 v((*j)[0].get<float>(), (*j)[1].get<float>(), (*j)[2].get<float>());
+    if (!std::isfinite(v.x + v.y + v.z) || (irradiance && (v.x < 0 || v.y < 0 || v.z < 0))) {
+      ctx.fail(where + "." + name + ": expected finite" + (irradiance ? ", non-negative" : "") +
+               " numbers, got " + j->dump());
+    }
+    return v;
+  };
+  AmbientLight a;
+  a.sky_irradiance = vec3("sky", a.sky_irradiance, true);
+  a.ground_irradiance = vec3("ground", a.ground_irradiance, true);
+  const glm::vec3 up = vec3("up", a.up, false);
+  if (!(glm::length(up) > 0.0f)) ctx.fail(where + ".up: zero direction");
+  a.up = glm::normalize(up);
+  scene.ambient = a;
+}
+
 // Returns the scale applied, 1 when none.
 float applyUnits(LoadContext& ctx, Scene& scene) {
   const Bounds b = worldBounds(scene);
@@ -372,7 +403,13 @@ Scene buildScene(LoadContext& ctx, SidecarApplier& sidecar) {
     scene.camera = frameBounds(worldBounds(scene), Camera{}.vertical_fov_deg, 1.0f);
   }
   readLights(ctx, walk.scene_index, scene);
-  if (scene.lights.empty()) scene.lights = cameraRelativeRig(scene.camera);
+  if (scene.lights.empty()) {
+    scene.lights = cameraRelativeRig(scene.camera);
+    // Not turned with the camera: glTF's +Y is up, so the sky stays above the file's world
+    // whichever way its camera looks. Files with lights of their own bring no ambient.
+    scene.ambient = defaultAmbientLight();
+  }
+  readAmbient(ctx, walk.scene_index, scene);  // a file's own ambient wins
   return scene;
 }
 
