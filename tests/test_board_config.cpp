@@ -452,5 +452,80 @@ TEST(FitToLimits, BoardFitLowersEveryPreset) {
   EXPECT_EQ(w.size(), 1u + 4u);  // max_light_map_size, then high's and ultra's two maps each
 }
 
+// --- msaa_samples: the final pass's sample count, a board-level key. ---------------------------
+
+TEST(BadConfig, MsaaSamplesNotASampleCount) {
+  Json j = genericMesa();
+  j["msaa_samples"] = 3;
+  EXPECT_EQ(errorOf(j),
+            "board_configs/rpi4.json: msaa_samples: 3 is not a sample count (allowed: 1, 2, 4, 8, "
+            "16; 1 is off)");
+}
+
+TEST(BadConfig, MsaaSamplesOutOfRange) {
+  Json j = genericMesa();
+  j["msaa_samples"] = 32;
+  EXPECT_EQ(errorOf(j), "board_configs/rpi4.json: msaa_samples: 32 is out of range [1, 16]");
+  j["msaa_samples"] = 0;
+  EXPECT_EQ(errorOf(j), "board_configs/rpi4.json: msaa_samples: 0 is out of range [1, 16]");
+}
+
+TEST(BadConfig, MsaaSamplesOfWrongType) {
+  Json j = genericMesa();
+  j["msaa_samples"] = "4x";
+  EXPECT_EQ(errorOf(j),
+            "board_configs/rpi4.json: msaa_samples: expected an integer in [1, 16], got a string "
+            "\"4x\"");
+}
+
+TEST(MsaaSamples, AbsentMeansOffAndEveryValidCountParses) {
+  Json j = genericMesa();
+  j.erase("msaa_samples");
+  j["provenance"]["verified"].erase(std::find(j["provenance"]["verified"].begin(),
+                                              j["provenance"]["verified"].end(), "msaa_samples"));
+  EXPECT_EQ(parseBoardConfig(j.dump(), "old.json").msaa_samples, 1);
+  for (int samples : {1, 2, 4, 8, 16}) {
+    j["msaa_samples"] = samples;
+    EXPECT_EQ(parseBoardConfig(j.dump(), "any.json").msaa_samples, samples);
+  }
+}
+
+TEST(MsaaSamples, ShippedBoardsChooseThemAndSayWhy) {
+  const std::map<std::string, int> expected = {
+      {"generic-mesa", 4}, {"imx8mp", 2}, {"jetson-orin-nano", 4},
+      {"rk3588", 4},       {"rpi4", 4},   {"rpi5", 4}};
+  for (const BoardConfig& b : shippedBoards()) {
+    SCOPED_TRACE(b.name);
+    EXPECT_EQ(b.msaa_samples, expected.at(b.name));
+    EXPECT_NE(b.provenance.notes.find("msaa_samples " + std::to_string(b.msaa_samples) + ":"),
+              std::string::npos)
+        << "the notes say why";
+    RenderSettings s;
+    applyBoard(b, &s);
+    EXPECT_EQ(s.msaa_samples, b.msaa_samples);
+  }
+}
+
+TEST(FitToLimits, MsaaIsLoweredToWhatTheColourFormatTakes) {
+  EXPECT_EQ(fitMsaaSamples(4, {4}), 4);
+  EXPECT_EQ(fitMsaaSamples(2, {4}), 1);  // llvmpipe: 4x only, and 2 must not become 4
+  EXPECT_EQ(fitMsaaSamples(16, {2, 4, 8}), 8);
+  EXPECT_EQ(fitMsaaSamples(8, {2, 4}), 4);
+  EXPECT_EQ(fitMsaaSamples(1, {2, 4}), 1);
+  EXPECT_EQ(fitMsaaSamples(4, {}), 1);
+  BoardConfig b = resolveBoardConfig("generic-mesa");
+  b.msaa_samples = 8;
+  const std::vector<std::string> w = fitBoardToLimits(&b, {16384, true, "llvmpipe", 4, {4}});
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_EQ(w[0],
+            "board 'generic-mesa': msaa_samples lowered from 8 to 4: RGBA8 renderbuffers take 4 "
+            "samples (GL_MAX_SAMPLES 4) on \"llvmpipe\"");
+  EXPECT_EQ(b.msaa_samples, 4);
+  // Limits that do not know the sample counts leave the board as it is.
+  b.msaa_samples = 16;
+  EXPECT_TRUE(fitBoardToLimits(&b, {16384, true, "x"}).empty());
+  EXPECT_EQ(b.msaa_samples, 16);
+}
+
 }  // namespace
 }  // namespace skin

@@ -210,5 +210,69 @@ TEST(Cli, GpioCheckAndStatsJsonNameTheGpioBackend) {
   std::filesystem::remove(png);
 }
 
+// --msaa N on render, kiosk and bench: only 1, 2, 4, 8, 16; a bad value is one line and exit 2.
+TEST(Cli, MsaaTakesOnlySampleCounts) {
+  for (const char* command : {"render", "kiosk", "bench"}) {
+    for (const char* value : {"3", "32", "0", "four"}) {
+      const std::string args = std::string(command) + " --msaa " + value;
+      const CliRun r = runCli(args);
+      EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.output;
+      EXPECT_EQ(lines(r.output), 1) << args << "\n" << r.output;
+      EXPECT_NE(r.output.find("--msaa"), std::string::npos) << args << "\n" << r.output;
+    }
+    const CliRun help = runCli(std::string(command) + " --help");
+    EXPECT_NE(help.output.find("--msaa"), std::string::npos) << command;
+  }
+}
+
+// The stats say how many samples the final pass used: what --msaa asked for, or what the
+// context lowered it to, with the warning that says so; and how much of the light map the
+// charts and their dilation ring fill.
+TEST(Cli, StatsJsonReportsMsaaSamplesAndChartFill) {
+  const std::string stats = tempPath("msaa.json"), png = tempPath("msaa.png");
+  const CliRun r = runCli("render --size 64x48 --lightmap 128 --blur-passes 1 --msaa 16 --out " +
+                          png + " --stats-json " + stats);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::ifstream in(stats);
+  const nlohmann::json j = nlohmann::json::parse(in);
+  const int samples = j["msaa_samples"].get<int>();
+  EXPECT_TRUE(samples == 1 || samples == 2 || samples == 4 || samples == 8 || samples == 16);
+  if (samples != 16) {
+    EXPECT_NE(r.output.find("warning: --msaa 16 lowered to " + std::to_string(samples) + ": "),
+              std::string::npos)
+        << r.output;
+  }
+  EXPECT_NE(r.output.find("final image " + std::to_string(samples) + "x MSAA"), std::string::npos)
+      << r.output;
+  const double fill = j["chart_fill"].get<double>();
+  EXPECT_GT(fill, 0.05);
+  EXPECT_LT(fill, 1.0);
+  std::filesystem::remove(stats);
+  std::filesystem::remove(png);
+  // Without a blur there is no stretch map to measure: null, not a made-up number.
+  const CliRun plain =
+      runCli("render --size 32x32 --technique plain --out " + png + " --stats-json " + stats);
+  ASSERT_EQ(plain.exit_code, 0) << plain.output;
+  std::ifstream plain_in(stats);
+  EXPECT_TRUE(nlohmann::json::parse(plain_in)["chart_fill"].is_null());
+  std::filesystem::remove(stats);
+  std::filesystem::remove(png);
+}
+
+// A board file whose msaa_samples is no sample count fails like any bad board key.
+TEST(Cli, BadBoardMsaaSamplesIsOneLineAndExit2) {
+  std::ifstream in(SKIN_SOURCE_DIR "/board_configs/generic-mesa.json");
+  nlohmann::ordered_json board = nlohmann::ordered_json::parse(in);
+  board["msaa_samples"] = 6;
+  const std::string path = tempPath("msaa-board.json");
+  std::ofstream(path) << board.dump(2);
+  const CliRun r = runCli("render --board " + path + " --size 16x16");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_EQ(lines(r.output), 1) << r.output;
+  EXPECT_NE(r.output.find(path + ": msaa_samples: 6 is not a sample count"), std::string::npos)
+      << r.output;
+  std::filesystem::remove(path);
+}
+
 }  // namespace
 }  // namespace skin

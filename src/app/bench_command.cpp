@@ -101,6 +101,13 @@ int benchCommand(const BenchCommandOptions& options) {
   const Scene scene = loadSceneOrDefault(options.scene_path, options.sidecar);
   const HeadlessContext gl = openHeadlessContext(setup.platform, /*verbose=*/false);
   printWarnings(fitBoardToContext(&setup.board, gl.caps));
+  if (const std::optional<int> msaa = options.setup.overrides.msaa_samples) {
+    // --msaa replaces the board's sample count in every configuration of the sweep.
+    RenderSettings asked;
+    asked.msaa_samples = *msaa;
+    printWarnings(fitSettingsToContext(&asked, gl.caps));
+    setup.board.msaa_samples = asked.msaa_samples;
+  }
   checkOutputsWritable(outputFilesOf(options));
 
   BenchOptions bench = options.bench;
@@ -131,6 +138,7 @@ void addBenchOptions(CLI::App& command, BenchCommandOptions* o) {
       ->default_str("2 (quick: 1)");
   addSizeOption(command, &o->size,
                 "the board's output (quick: 200x120); the reference is rendered at the same size");
+  addMsaaOption(command, &o->setup.overrides.msaa_samples);
   command
       .add_option("--spacing-mm", o->bench.reference_spacing_mm,
                   "Reference surface sample spacing in mm")

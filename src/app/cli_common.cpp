@@ -58,6 +58,15 @@ void addSizeOption(CLI::App& command, std::optional<ImageSize>* size,
       ->default_str(default_text);
 }
 
+void addMsaaOption(CLI::App& command, std::optional<int>* samples) {
+  command
+      .add_option("--msaa", *samples,
+                  "Samples per pixel of the final pass: 1 (off), 2, 4, 8 or 16; lowered to what "
+                  "the GPU's RGBA8 renderbuffers take (GL_MAX_SAMPLES), with a warning")
+      ->check(CLI::IsMember({1, 2, 4, 8, 16}))
+      ->default_str("the board's msaa_samples (generic-mesa: 4)");
+}
+
 HeadlessContext openHeadlessContext(PlatformChoice platform, bool verbose) {
   std::vector<std::string> attempts;
   HeadlessContext gl;

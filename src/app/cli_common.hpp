@@ -27,6 +27,9 @@ void addSceneOptions(CLI::App& command, std::string* scene_path, std::string* si
 // --size WxH (parseImageSize); `default_text` says what an unset size means for this command.
 void addSizeOption(CLI::App& command, std::optional<ImageSize>* size,
                    const std::string& default_text);
+// --msaa N: samples per pixel of the final pass (1, 2, 4, 8, 16); unset, the board's
+// msaa_samples. Lowered to what the context takes, with a warning.
+void addMsaaOption(CLI::App& command, std::optional<int>* samples);
 
 struct HeadlessContext {
   std::unique_ptr<GlContext> context;

@@ -20,6 +20,7 @@ void addKioskOptions(CLI::App& command, KioskOptions* o) {
                   "mode)")
       ->default_str("headless");
   addPlatformOption(command, &o->platform);
+  addMsaaOption(command, &o->msaa_samples);
   command
       .add_option_function<std::vector<std::string>>(
           "--dump-every",

@@ -65,6 +65,7 @@ void addSettingsOverrideOptions(CLI::App& command, SettingsOverrides* o) {
       ->default_str("1");
   command.add_flag_callback(
       "--no-cull", [o] { o->cull = false; }, "Turn texture-space culling off (for comparison)");
+  addMsaaOption(command, &o->msaa_samples);
 }
 
 void addOutputOptions(CLI::App& command, RenderOptions* o) {

@@ -32,8 +32,8 @@ RenderFrames::RenderFrames(const RenderOptions& options, const GlCapabilities& c
   renderer_ = std::make_unique<Renderer>(caps_, scene_, setup_.settings);
   placeCamera();
   for (const auto& w : renderer_->warnings()) std::cerr << "skinrender: warning: " << w << "\n";
-  std::cerr << "skinrender: light map " << renderer_->lightMapFormat().name << ", plan "
-            << renderer_->plan().describe() << "\n";
+  std::cerr << "skinrender: light map " << renderer_->lightMapFormat().name << ", final image "
+            << renderer_->msaaSamples() << "x MSAA, plan " << renderer_->plan().describe() << "\n";
 }
 
 // Camera options orbit the head's centre; without them the scene's camera stays.
@@ -67,6 +67,9 @@ void RenderFrames::pollQualitySwitch(int frame) {
   frame_clock_.setMs(frame * frame_period_s_ * 1000.0);
   if (auto change = setup_.quality.pollPresetChange()) {
     setup_.settings = resolveRenderSettings(setup_.board, *change, options_.setup.overrides);
+    for (const auto& w : fitSettingsToContext(&setup_.settings, caps_)) {
+      std::cerr << "skinrender: warning: " << w << "\n";
+    }
     renderer_.reset();
     renderer_ = std::make_unique<Renderer>(caps_, scene_, setup_.settings);
     renderer_->setCamera(scene_.camera);
@@ -141,6 +144,9 @@ nlohmann::json RenderFrames::statsReport(const GlContext& context) const {
       {"gl_renderer", caps_.renderer},
       {"gl_version", caps_.version},
       {"light_map_format", r.plan().light_map_size ? r.lightMapFormat().name : "none"},
+      {"msaa_samples", r.msaaSamples()},
+      // Light-map texels the blur works on (charts + dilation ring); null without a blur.
+      {"chart_fill", r.chartFill() ? nlohmann::json(*r.chartFill()) : nlohmann::json(nullptr)},
       {"timing_method", r.timingMethod()},
       {"technique", techniqueName(settings.technique)},
       {"size", {settings.width, settings.height}},

@@ -46,10 +46,10 @@ std::string formatNumber(double v, int digits) {
 void printBenchTable(std::ostream& out, const BenchReport& report) {
   char line[512];
   const std::string ratio = "x_" + report.anchor;
-  std::snprintf(line, sizeof(line),
-                "%-14s %-14s %5s %-7s %2s %4s %9s %7s %7s %6s %4s %6s %8s %6s %s\n", "config",
-                "axis", "lmap", "format", "K", "taps", "frame_ms", ratio.substr(0, 7).c_str(),
-                "PSNR_dB", "RMSE", "max", "SSIM", "copy_ms", "fetch", "front");
+  std::snprintf(
+      line, sizeof(line), "%-14s %-14s %5s %-7s %2s %4s %4s %9s %7s %7s %6s %4s %6s %8s %6s %s\n",
+      "config", "axis", "lmap", "format", "K", "taps", "msaa", "frame_ms",
+      ratio.substr(0, 7).c_str(), "PSNR_dB", "RMSE", "max", "SSIM", "copy_ms", "fetch", "front");
   out << line;
   for (const BenchRow& r : report.rows) {
     if (!r.ok()) {
@@ -59,9 +59,9 @@ void printBenchTable(std::ostream& out, const BenchReport& report) {
       continue;
     }
     std::snprintf(
-        line, sizeof(line), "%-14s %-14s %5d %-7s %2d %4d %9s %7s %7s %6s %4s %6s %8s %6s %s\n",
+        line, sizeof(line), "%-14s %-14s %5d %-7s %2d %4d %4d %9s %7s %7s %6s %4s %6s %8s %6s %s\n",
         r.config.label.c_str(), r.config.axis.c_str(), r.light_map_size, r.light_map_format.c_str(),
-        r.blur_passes, r.taps_per_pass, formatNumber(r.frame_ms, 2).c_str(),
+        r.blur_passes, r.taps_per_pass, r.msaa_samples, formatNumber(r.frame_ms, 2).c_str(),
         formatNumber(r.time_ratio, 3).c_str(), formatNumber(r.errors.psnr_db, 2).c_str(),
         formatNumber(r.errors.rmse, 2).c_str(), formatNumber(r.errors.max_abs_error, 0).c_str(),
         formatNumber(r.errors.ssim, 4).c_str(), formatNumber(r.copy_ms, 3).c_str(),
@@ -77,7 +77,7 @@ std::string benchCsv(const BenchReport& report) {
       << report.anchor
       << ",psnr_db,rmse,max_abs_error,ssim,head_pixels,shadow_ms,irradiance_ms,blur_ms,"
          "final_ms,copy_ms,copy_cpu_finish_ms,covered_fraction,fetch_ratios,render_target_bytes,on_"
-         "front,error\n";
+         "front,error,msaa_samples,chart_fill\n";
   for (const BenchRow& r : report.rows) {
     std::string error = r.error;
     for (char& c : error) {
@@ -94,7 +94,8 @@ std::string benchCsv(const BenchReport& report) {
         << ',' << formatNumber(blurTotalMs(r), 4) << ',' << formatNumber(passMs(r, "final"), 4)
         << ',' << formatNumber(r.copy_ms, 4) << ',' << formatNumber(r.copy_cpu_ms, 4) << ','
         << formatNumber(r.covered_fraction, 4) << ",\"" << joinRatios(r.fetch_ratios, ";") << "\","
-        << r.render_target_bytes << ',' << (r.on_front ? 1 : 0) << ",\"" << error << "\"\n";
+        << r.render_target_bytes << ',' << (r.on_front ? 1 : 0) << ",\"" << error << "\","
+        << r.msaa_samples << ',' << formatNumber(r.chart_fill, 4) << "\n";
   }
   return out.str();
 }
@@ -124,7 +125,8 @@ std::string benchJson(const BenchReport& report) {
           {"poisson_taps", s.poisson_taps},
           {"shadow_map_size", s.shadow_map_size},
           {"dilation", s.dilation},
-          {"hair_shadows", s.hair_shadows}}},
+          {"hair_shadows", s.hair_shadows},
+          {"msaa_samples", s.msaa_samples}}},
         {"error", r.error},
         {"light_map_size", r.light_map_size},
         {"light_map_format", r.light_map_format},
@@ -144,6 +146,8 @@ std::string benchJson(const BenchReport& report) {
         {"copy_1tap_cpu_finish_ms", num(r.copy_cpu_ms)},
         {"fetch_ratios", ratios},
         {"covered_fraction", num(r.covered_fraction)},
+        {"chart_fill", num(r.chart_fill)},
+        {"msaa_samples", r.msaa_samples},
         {"render_target_bytes", r.render_target_bytes},
         {"on_pareto_front", r.on_front},
     });

@@ -159,6 +159,8 @@ void measureRow(const GlCapabilities& caps, const Scene& scene, const ReferenceI
       compareImages(image, reference.srgb_rgba, options.width, options.height, 4, reference.mask);
   report->head_pixels = row->errors.pixels;
   row->render_target_bytes = renderer.renderTargetBytes();
+  row->msaa_samples = renderer.msaaSamples();
+  row->chart_fill = renderer.chartFill() ? *renderer.chartFill() : kNaN;
   const FramePlan& plan = renderer.plan();
   row->light_map_size = plan.light_map_size;
   row->blur_passes = plan.count(PassKind::kBlur);

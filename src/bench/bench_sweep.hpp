@@ -63,6 +63,8 @@ struct BenchRow {
   double copy_cpu_ms = 0.0;          // the same copy, CPU time around glFinish (cross-check)
   std::vector<double> fetch_ratios;  // one per blur pass
   double covered_fraction = 0.0;     // light-map texels on a chart (the blur skips the rest)
+  double chart_fill = 0.0;  // charts + dilation ring, from the stretch map; NaN without a blur
+  int msaa_samples = 1;     // samples per pixel of the final pass, as allocated
   std::size_t render_target_bytes = 0;
   double time_ratio = 0.0;  // frame_ms / the anchor's frame_ms, same run
   bool on_front = false;    // on the Pareto front of (frame_ms, PSNR)

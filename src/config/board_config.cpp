@@ -55,6 +55,7 @@ constexpr int kMaxBlurPasses = 16;
 constexpr int kMaxPoissonTaps = 64;
 constexpr int kMaxOutputSize = 8192;
 constexpr int kMaxTargetFps = 240;
+constexpr int kMaxMsaaSamples = 16;
 constexpr double kMaxDistanceM = 1000.0;
 constexpr double kMaxHysteresis = 0.5;
 constexpr int kMaxDebounceMs = 1000;
@@ -212,7 +213,7 @@ BoardConfig parseBoardConfig(const std::string& json_text, const std::string& so
   r.checkKeys(
       root, "",
       {"name", "description", "egl_platform", "output", "light_map_format", "max_light_map_size",
-       "target_fps", "presets", "default_preset", "quality_switch", "provenance"});
+       "target_fps", "msaa_samples", "presets", "default_preset", "quality_switch", "provenance"});
 
   BoardConfig b;
   b.source = source_name;
@@ -237,6 +238,12 @@ BoardConfig parseBoardConfig(const std::string& json_text, const std::string& so
   b.max_light_map_size =
       r.getPowerOfTwo(root, "", "max_light_map_size", kMinMapSize, kMaxMaxLightMapSize);
   b.target_fps = r.getInt(root, "", "target_fps", 1, kMaxTargetFps);
+  // Optional: a board file from before MSAA keeps rendering single-sampled.
+  b.msaa_samples = r.getIntOr(root, "", "msaa_samples", 1, kMaxMsaaSamples, 1);
+  if (!isValidMsaaSamples(b.msaa_samples)) {
+    r.fail("msaa_samples", std::to_string(b.msaa_samples) +
+                               " is not a sample count (allowed: 1, 2, 4, 8, 16; 1 is off)");
+  }
 
   const Json& presets = r.require(root, "", "presets", "an object of named presets");
   r.requireObject(presets, "presets");
@@ -304,6 +311,7 @@ void applyBoard(const BoardConfig& board, RenderSettings* settings) {
   settings->width = board.output_width;
   settings->height = board.output_height;
   settings->light_map_format = board.light_map_format;
+  settings->msaa_samples = board.msaa_samples;
 }
 
 void applyPreset(const QualityPreset& preset, RenderSettings* settings) {
@@ -338,6 +346,15 @@ void fitMapSize(const char* what, const std::string& owner, int* size, const Gpu
 
 }  // namespace
 
+std::string sampleCountsText(const GpuLimits& limits) {
+  std::string counts;
+  for (int c : limits.color_sample_counts)
+    counts += (counts.empty() ? "" : ", ") + std::to_string(c);
+  return "RGBA8 renderbuffers take " +
+         (counts.empty() ? std::string("no multisampling") : counts + " samples") +
+         " (GL_MAX_SAMPLES " + std::to_string(limits.max_samples) + ")";
+}
+
 std::vector<std::string> fitPresetToLimits(QualityPreset* preset, const GpuLimits& limits) {
   std::vector<std::string> warnings;
   const std::string owner = "preset '" + preset->name + "'";
@@ -358,6 +375,15 @@ std::vector<std::string> fitBoardToLimits(BoardConfig* board, const GpuLimits& l
                        onRenderer(limits) +
                        " (no EXT_color_buffer_half_float or EXT_color_buffer_float)");
     board->light_map_format = LightMapFormatPreference::kRgba8;
+  }
+  if (limits.max_samples > 0) {
+    const int fitted = fitMsaaSamples(board->msaa_samples, limits.color_sample_counts);
+    if (fitted != board->msaa_samples) {
+      warnings.push_back(owner + ": msaa_samples lowered from " +
+                         std::to_string(board->msaa_samples) + " to " + std::to_string(fitted) +
+                         ": " + sampleCountsText(limits) + onRenderer(limits));
+      board->msaa_samples = fitted;
+    }
   }
   fitMapSize("max_light_map_size", owner, &board->max_light_map_size, limits, &warnings);
   for (QualityPreset& p : board->presets) {

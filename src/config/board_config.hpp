@@ -82,6 +82,7 @@ struct BoardConfig {
   LightMapFormatPreference light_map_format = LightMapFormatPreference::kAuto;
   int max_light_map_size = 0;
   int target_fps = 0;
+  int msaa_samples = 1;  // of the final pass; 1, 2, 4, 8 or 16 (optional key, default 1)
   std::vector<QualityPreset> presets;  // in file order (cheapest first by convention)
   std::string default_preset;
   QualitySwitchWiring quality_switch;
@@ -105,12 +106,20 @@ struct GpuLimits {
   int max_texture_size = 0;           // GL_MAX_TEXTURE_SIZE
   bool float_render_targets = false;  // RGBA16F is colour-renderable (EXT_color_buffer_*float)
   std::string renderer;               // GL_RENDERER, for the warnings
+  // GL_MAX_SAMPLES (0: unknown, msaa_samples is not fitted) and the sample counts the final
+  // image's RGBA8 colour renderbuffer supports, ascending.
+  int max_samples = 0;
+  std::vector<int> color_sample_counts;
 };
 
 // Lowers what this GPU cannot run. Returns one warning line per change, saying what changed and
 // why; an empty vector means the preset runs as the file says.
 std::vector<std::string> fitPresetToLimits(QualityPreset* preset, const GpuLimits& limits);
-// The board-wide values (light-map format, max_light_map_size) and then every preset.
+// The board-wide values (light-map format, max_light_map_size, msaa_samples) and then every
+// preset.
 std::vector<std::string> fitBoardToLimits(BoardConfig* board, const GpuLimits& limits);
+// Why a sample count was lowered, for the warnings: "RGBA8 renderbuffers take 4 samples
+// (GL_MAX_SAMPLES 4)".
+std::string sampleCountsText(const GpuLimits& limits);
 
 }  // namespace skin

@@ -52,4 +52,16 @@ bool parseLightMapFormatPreference(const std::string& text, LightMapFormatPrefer
   return true;
 }
 
+bool isValidMsaaSamples(int samples) {
+  return samples == 1 || samples == 2 || samples == 4 || samples == 8 || samples == 16;
+}
+
+int fitMsaaSamples(int requested, const std::vector<int>& supported) {
+  int fitted = 1;
+  for (int count : supported) {
+    if (count <= requested && count > fitted) fitted = count;
+  }
+  return fitted;
+}
+
 }  // namespace skin

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 namespace skin {
 
@@ -47,6 +48,17 @@ struct RenderSettings {
   float lod_far_distance_m = 1000.0f;
   int lod_medium_blur_passes = 4;
   float lod_hysteresis = 0.1f;
+  // Samples per pixel of the final pass (1 = no MSAA): silhouettes, the hair cards' edges and
+  // the eyes' rims are the only geometric edges in the image, the skin's interior is shaded
+  // once per pixel either way. Boards choose it (msaa_samples); --msaa overrides.
+  int msaa_samples = 1;
 };
+
+// The sample counts a board file or --msaa may ask for.
+bool isValidMsaaSamples(int samples);
+// What the context can give for `requested` samples: `requested` itself when its colour format
+// supports it, else the largest supported count below it, else 1 (off). `supported` are the
+// counts the colour format allows (GlCapabilities::rgba8_sample_counts), ascending.
+int fitMsaaSamples(int requested, const std::vector<int>& supported);
 
 }  // namespace skin

@@ -1,5 +1,6 @@
 #include "gl/capabilities.hpp"
 
+#include <algorithm>
 #include <cstring>
 
 #include "gl/gl.hpp"
@@ -22,6 +23,33 @@ bool hasGlExtension(const char* name) {
   return false;
 }
 
+// The sample counts of RGBA8 renderbuffers, ascending; empty when the context has no MSAA.
+std::vector<int> rgba8SampleCounts(int max_samples) {
+  std::vector<int> counts;
+  if (max_samples < 2) return counts;
+  GLint count = 0;
+  if (glad_glGetInternalformativ) {
+    glGetInternalformativ(GL_RENDERBUFFER, GL_RGBA8, GL_NUM_SAMPLE_COUNTS, 1, &count);
+    if (glGetError() != GL_NO_ERROR) count = 0;
+  }
+  if (count > 0) {
+    std::vector<GLint> samples(static_cast<std::size_t>(count), 0);
+    glGetInternalformativ(GL_RENDERBUFFER, GL_RGBA8, GL_SAMPLES, count, samples.data());
+    if (glGetError() == GL_NO_ERROR) {
+      for (GLint s : samples) {
+        if (s >= 2 && s <= max_samples) counts.push_back(s);
+      }
+      std::sort(counts.begin(), counts.end());
+      counts.erase(std::unique(counts.begin(), counts.end()), counts.end());
+      return counts;
+    }
+  }
+  // No format query (a desktop context before GL 4.2): GL_MAX_SAMPLES holds for every
+  // colour-renderable format, and powers of two up to it are what drivers offer.
+  for (int s = 2; s <= max_samples; s *= 2) counts.push_back(s);
+  return counts;
+}
+
 }  // namespace
 
 GlCapabilities detectCapabilities(const GlProcAddress& proc_address) {
@@ -36,6 +64,9 @@ GlCapabilities detectCapabilities(const GlProcAddress& proc_address) {
   glGetIntegerv(GL_MAX_TEXTURE_SIZE, &caps.max_texture_size);
   glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &caps.max_renderbuffer_size);
   glGetError();  // an old driver may not know GL_MAJOR_VERSION; the string is enough
+  glGetIntegerv(GL_MAX_SAMPLES, &caps.max_samples);
+  if (glGetError() != GL_NO_ERROR) caps.max_samples = 0;
+  caps.rgba8_sample_counts = rgba8SampleCounts(caps.max_samples);
 
   if (caps.is_gles) {
     caps.half_float_render_targets =

@@ -3,6 +3,7 @@
 
 #include <functional>
 #include <string>
+#include <vector>
 
 namespace skin {
 
@@ -22,6 +23,12 @@ struct GlCapabilities {
   // GPU timer queries: EXT_disjoint_timer_query on GLES, core (ARB_timer_query) on GL >= 3.3.
   bool timer_query = false;
   bool timer_query_disjoint = false;  // GL_GPU_DISJOINT_EXT must be checked
+  // Multisampled renderbuffers (GLES 3.0 core): GL_MAX_SAMPLES, and the sample counts an RGBA8
+  // colour renderbuffer (the final image's format) supports, ascending, each in
+  // 2..max_samples. The counts come from glGetInternalformativ(GL_SAMPLES); a driver may
+  // support fewer than GL_MAX_SAMPLES suggests (llvmpipe: 4 only, not 2).
+  int max_samples = 0;
+  std::vector<int> rgba8_sample_counts;
 };
 
 // The platform's entry-point lookup (eglGetProcAddress, OSMesaGetProcAddress): this layer takes

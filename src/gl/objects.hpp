@@ -2,6 +2,8 @@
 // live counts let tests prove that nothing leaks across frames or preset switches.
 #pragma once
 
+#include <cstddef>
+#include <string>
 #include <utility>
 
 #include "gl/gl.hpp"
@@ -67,5 +69,42 @@ RenderbufferName genRenderbuffer();
 BufferName genBuffer();
 VertexArrayName genVertexArray();
 QueryName genQuery();
+
+// A framebuffer of multisampled colour and depth renderbuffers, resolved by a blit into a
+// single-sample framebuffer: GLES 3.0 cannot sample a multisampled image, so what is read
+// back, shown or sampled is the resolved copy. On tilers (Mali, V3D, Vivante, PowerVR) the
+// samples live in tile memory and the resolve happens as the tile is written out.
+class MultisampleFramebuffer {
+ public:
+  MultisampleFramebuffer() = default;
+  // Colour renderbuffer of `color_format` and a 24-bit depth renderbuffer, both with
+  // `samples` samples. Returns an empty object and the reason in `*error` (the call and the
+  // GL error or framebuffer status by name) when the context cannot make one, so the caller
+  // can fall back to single-sampling.
+  static MultisampleFramebuffer create(int width, int height, GLenum color_format, int samples,
+                                       const std::string& label, std::string* error);
+
+  void bindForDrawing() const;  // framebuffer + viewport
+  // Resolves the colour samples into `draw_framebuffer` (single-sample, the same size and
+  // format) with glBlitFramebuffer; throws GlError naming the call when it fails.
+  void resolveInto(GLuint draw_framebuffer) const;
+  GLuint framebuffer() const { return framebuffer_.get(); }
+  // As the driver allocated them (GL_RENDERBUFFER_SAMPLES): at least what was asked for.
+  int samples() const { return samples_; }
+  int width() const { return width_; }
+  int height() const { return height_; }
+  std::size_t bytes() const;
+  explicit operator bool() const { return static_cast<bool>(framebuffer_); }
+
+ private:
+  RenderbufferName color_;
+  RenderbufferName depth_;
+  FramebufferName framebuffer_;
+  int width_ = 0;
+  int height_ = 0;
+  int samples_ = 0;
+  int color_bytes_per_sample_ = 4;
+  std::string label_;
+};
 
 }  // namespace skin

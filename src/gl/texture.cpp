@@ -112,7 +112,7 @@ void RenderTarget::attachSharedDepth(GLuint depth_renderbuffer) const {
 }
 
 void RenderTarget::bindForDrawing() const {
-  glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_.get());
+  glBindFramebuffer(GL_FRAMEBUFFER, draw_through_ ? draw_through_ : framebuffer_.get());
   glViewport(0, 0, width(), height());
 }
 

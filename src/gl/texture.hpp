@@ -68,8 +68,12 @@ class RenderTarget {
   // Attaches `depth` (a renderbuffer of the same size, owned elsewhere) as the depth buffer:
   // the light maps share one, which holds the texture-space cull mask.
   void attachSharedDepth(GLuint depth_renderbuffer) const;
+  // Sends draws to `framebuffer` (a multisampled one of the same size, owned elsewhere, that
+  // the owner resolves into this target); 0 draws into the texture again. Read-back and blits
+  // keep reading the texture.
+  void drawThrough(GLuint framebuffer) { draw_through_ = framebuffer; }
 
-  void bindForDrawing() const;  // framebuffer + viewport
+  void bindForDrawing() const;  // framebuffer (or the drawThrough one) + viewport
   GLuint framebuffer() const { return framebuffer_.get(); }
   const Texture2D& texture() const { return color_; }
   int width() const { return color_.width(); }
@@ -90,6 +94,7 @@ class RenderTarget {
   Texture2D color_;
   RenderbufferName depth_;
   FramebufferName framebuffer_;
+  GLuint draw_through_ = 0;
   std::string label_;
 };
 

@@ -34,8 +34,9 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 RenderSettings settingsFor(const BoardConfig& board, const std::string& preset,
-                           const KioskDisplay& display) {
+                           const KioskDisplay& display, std::optional<int> msaa_samples) {
   SettingsOverrides overrides;
+  overrides.msaa_samples = msaa_samples;
   if (display.width() > 0) {  // on a screen, frames are the mode's size
     overrides.size = ImageSize{display.width(), display.height()};
   }
@@ -175,7 +176,8 @@ class KioskLoop {
 
   void buildRenderer() {
     gpu_.renderer.reset();  // the old preset's targets go before the new ones exist
-    const RenderSettings settings = settingsFor(fitted_, preset_, *gpu_.display);
+    RenderSettings settings = settingsFor(fitted_, preset_, *gpu_.display, o_.msaa_samples);
+    for (const auto& w : fitSettingsToContext(&settings, gpu_.caps)) warn(w);
     width_ = settings.width;
     height_ = settings.height;
     gpu_.renderer = std::make_unique<Renderer>(gpu_.caps, scene_, settings);
@@ -417,6 +419,7 @@ class KioskLoop {
         {"live_gl_objects", liveGlObjects()},
         {"resident_bytes", residentBytes()},
         {"gl_renderer", gpu_.caps.renderer},
+        {"msaa_samples", gpu_.renderer ? gpu_.renderer->msaaSamples() : 0},
     };
     std::string error;
     if (!writeFileAtomically(o_.stats_json, stats.dump(2) + "\n", &error)) {

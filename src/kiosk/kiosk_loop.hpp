@@ -19,6 +19,7 @@ struct KioskOptions {
   std::string quality;                     // preset; overrides the quality switch
   std::string output = "headless";         // headless | kms[:CONNECTOR[@WxH]]
   std::optional<PlatformChoice> platform;  // headless; unset: the board's egl_platform
+  std::optional<int> msaa_samples;         // --msaa; unset: the board's msaa_samples
   int dump_every = 0;                      // 0: no dumps
   std::string dump_dir;
   int keep = 10;

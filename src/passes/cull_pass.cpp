@@ -63,6 +63,14 @@ void CullPass::run(const RenderTarget& target, const std::vector<MeshDraw>& skin
     program_.set("u_normal_matrix", draw.normal_matrix);
     draw.mesh->draw(draw.facing_triangles);
   }
+  // Thin skin: every texel, facing or not (a cosine is never below -2).
+  program_.set("u_cull_margin", 2.0f);
+  for (const MeshDraw& draw : skin) {
+    if (!draw.never_culled_triangles || draw.never_culled_triangles->indexCount() == 0) continue;
+    program_.set("u_object_to_head", draw.object_to_head);
+    program_.set("u_normal_matrix", draw.normal_matrix);
+    draw.mesh->draw(draw.never_culled_triangles);
+  }
   glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
   checkGl("cull pass");
 }

@@ -55,21 +55,62 @@ Renderer::Renderer(const GlCapabilities& caps, const Scene& scene, const RenderS
     lut_curvature_range_ = glm::vec2(static_cast<float>(lut.min_curvature_per_mm),
                                      static_cast<float>(lut.max_curvature_per_mm));
   }
+  // Thin skin (render/view_culling.hpp) is kept by the cull pass whatever its facing.
+  thin_vertices_.resize(scene_.objects.size());
+  never_culled_triangles_.resize(scene_.objects.size());
+  for (std::size_t o = 0; o < scene_.objects.size(); ++o) {
+    const SceneObject& object = scene_.objects[o];
+    if (object.role != MeshRole::kSkin || !object.material.kernel_size_map) continue;
+    thin_vertices_[o] = thinVertices(object.mesh, &*object.material.kernel_size_map);
+    const std::vector<std::uint32_t> thin = thinTriangles(object.mesh, thin_vertices_[o]);
+    if (!thin.empty()) never_culled_triangles_[o].upload(thin);
+  }
   allocateTargets();
   prepareDraws();
   if (stretch_map_) {
     stretch_pass_->run(stretch_map_, skin_draws_);
-    if (cull_pass_) markDilationRing();
+    measureCharts();
   }
   // The skin's chart triangles, for the per-frame texel-fraction estimate.
   for (std::size_t o = 0; o < scene.objects.size(); ++o) {
-    if (scene.objects[o].role == MeshRole::kSkin) texel_fraction_.addMesh(scene.objects[o].mesh, o);
+    if (scene.objects[o].role == MeshRole::kSkin) {
+      texel_fraction_.addMesh(scene.objects[o].mesh, o, thin_vertices_[o]);
+    }
   }
 }
 
+void Renderer::allocateFinalTarget() {
+  // The resolver fits msaa_samples to the context; a renderer built from unfitted settings
+  // (tests, a preset change) is fitted here, the same way.
+  int samples = fitMsaaSamples(settings_.msaa_samples, caps_.rgba8_sample_counts);
+  if (samples != settings_.msaa_samples) {
+    std::string counts;
+    for (int c : caps_.rgba8_sample_counts)
+      counts += (counts.empty() ? "" : ", ") + std::to_string(c);
+    warnings_.push_back("final image: " + std::to_string(settings_.msaa_samples) +
+                        " samples asked for, RGBA8 renderbuffers here take " +
+                        (counts.empty() ? std::string("none") : counts) + " (GL_MAX_SAMPLES " +
+                        std::to_string(caps_.max_samples) + "): using " + std::to_string(samples));
+  }
+  if (samples > 1) {
+    std::string error;
+    final_multisample_ = MultisampleFramebuffer::create(
+        settings_.width, settings_.height, GL_RGBA8, samples, "final image (multisampled)", &error);
+    if (!final_multisample_) {
+      warnings_.push_back("final image: " + std::to_string(samples) + "x MSAA unavailable (" +
+                          error + "): using 1 sample");
+      samples = 1;
+    }
+  }
+  // Multisampled, the depth test runs on the samples' own depth: the resolved target needs none.
+  final_target_ = RenderTarget(
+      settings_.width, settings_.height, formats::kRgba8,
+      samples > 1 ? DepthAttachment::kNone : DepthAttachment::kRenderbuffer24, "final image");
+  if (final_multisample_) final_target_.drawThrough(final_multisample_.framebuffer());
+}
+
 void Renderer::allocateTargets() {
-  final_target_ = RenderTarget(settings_.width, settings_.height, formats::kRgba8,
-                               DepthAttachment::kRenderbuffer24, "final image");
+  allocateFinalTarget();
   if (plan_.shadow_map_size > 0) {
     shadow_pass_ = std::make_unique<ShadowPass>();
     shadow_map_ = DepthTarget(plan_.shadow_map_size, plan_.hair_shadow, "shadow map");
@@ -105,11 +146,16 @@ void Renderer::allocateTargets() {
   }
 }
 
-void Renderer::markDilationRing() {
+void Renderer::measureCharts() {
   const int size = stretch_map_.width();
   const int reach = settings_.dilation ? settings_.dilation_texels : 0;
-  const std::vector<DilationRingSpan> ring =
-      dilationRingSpans(chartTexelsFromAlpha(stretch_map_.readRgba8(), size), size, reach);
+  // One read-back, at setup only: the stretch map is built once per light-map size.
+  const std::vector<bool> chart = chartTexelsFromAlpha(stretch_map_.readRgba8(), size);
+  const std::vector<DilationRingSpan> ring = dilationRingSpans(chart, size, reach);
+  std::size_t filled = static_cast<std::size_t>(std::count(chart.begin(), chart.end(), true));
+  for (const DilationRingSpan& s : ring) filled += static_cast<std::size_t>(s.x1 - s.x0 + 1);
+  chart_fill_ = static_cast<double>(filled) / (static_cast<double>(size) * size);
+  if (!cull_pass_) return;
   std::vector<CullPass::RingSpan> spans;
   spans.reserve(ring.size());
   for (const DilationRingSpan& s : ring) spans.push_back({s.y, s.x0, s.x1});
@@ -151,6 +197,10 @@ ShadowProjection Renderer::fitLights() {
     lighting_.shadow_map = &shadow_map_;
     lighting_.hair_shadow = shadow_map_.hasHairOpacity();
   }
+  // The head frame keeps world orientation, so the ambient's world `up` is its up there too.
+  lighting_.ambient = scene_.ambient;
+  const float up_length = glm::length(scene_.ambient.up);
+  lighting_.ambient.up = up_length > 0.0f ? scene_.ambient.up / up_length : glm::vec3(0.0f);
   return shadow;
 }
 
@@ -180,6 +230,9 @@ void Renderer::prepareDraws() {
     placements_.push_back({draw.object_to_head, draw.normal_matrix});
     if (draw.role == MeshRole::kSkin) {
       skin_draws_.push_back(draw);
+      if (index < never_culled_triangles_.size()) {
+        skin_draws_.back().never_culled_triangles = &never_culled_triangles_[index];
+      }
       skin_objects_.push_back(index);
     }
     if (draw.role == MeshRole::kHair) hair_draws_.push_back(draw);
@@ -203,9 +256,9 @@ void Renderer::updateFacingTriangles() {
   facing_triangles_.resize(skin_draws_.size());
   for (std::size_t d = 0; d < skin_draws_.size(); ++d) {
     const std::size_t object = skin_objects_[d];
-    facing_triangles_[d].upload(facing_selector_.select(scene_.objects[object].mesh,
-                                                        placements_[object], camera_position_head_,
-                                                        settings_.cull_margin));
+    facing_triangles_[d].upload(facing_selector_.select(
+        scene_.objects[object].mesh, placements_[object], camera_position_head_,
+        settings_.cull_margin, thin_vertices_[object]));
     skin_draws_[d].facing_triangles = &facing_triangles_[d];
   }
 }
@@ -312,6 +365,8 @@ void Renderer::runPass(const PlannedPass& pass, bool cull, bool clear_mask_only,
         inputs.lut_curvature_range_per_mm = lut_curvature_range_;
       }
       final_pass_->run(final_target_, all_draws_, lighting_, inputs);
+      // Inside the pass (and its timing): read-back, display blits and dumps see the resolve.
+      if (final_multisample_) final_multisample_.resolveInto(final_target_.framebuffer());
       break;
     }
   }

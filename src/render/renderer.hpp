@@ -73,6 +73,13 @@ class Renderer {
   const std::vector<BlurPassKernel>& blurKernels() const { return kernels_; }
   std::size_t renderTargetBytes() const;
   const std::vector<std::string>& warnings() const { return warnings_; }
+  // Samples per pixel the final pass draws with, as the driver allocated them (1: no MSAA,
+  // asked for or fallen back to; warnings() then says why).
+  int msaaSamples() const { return final_multisample_ ? final_multisample_.samples() : 1; }
+  // The fraction of the light map's texels the blur works on: chart texels plus the dilation
+  // ring around them (the stretch map's coverage). Empty without a stretch map (no light map
+  // or no blur pass).
+  std::optional<double> chartFill() const { return chart_fill_; }
 
   // Replaces the scene's lights / camera between frames. New lights force a light-map
   // refresh on the next frame, whatever the LOD.
@@ -95,11 +102,15 @@ class Renderer {
     bool stage_sum = false;
   };
   void allocateTargets();
+  // The final image, drawn multisampled where settings and context allow.
+  void allocateFinalTarget();
   void prepareDraws();
   // Fills lighting_; the projection of the first shadow caster (identity without one).
   ShadowProjection fitLights();
   FrameView viewForThisFrame(double* equivalent_distance);
-  void markDilationRing();
+  // Reads the stretch map's coverage back once (setup only): the cull pass's static ring
+  // geometry and chart_fill_.
+  void measureCharts();
   // Per skin draw, the triangles with a vertex that can face the camera: the culled passes
   // rasterize only those (the cull mask still decides per texel).
   void updateFacingTriangles();
@@ -131,10 +142,12 @@ class Renderer {
   std::vector<MeshDraw> all_draws_;
   std::vector<MeshPlacement> placements_;  // of all_draws_, for the CPU culling estimates
   std::vector<MeshDraw> skin_draws_;
-  std::vector<std::size_t> skin_objects_;         // scene object of each skin draw
-  std::vector<TriangleSubset> facing_triangles_;  // per skin draw, refilled on culled frames
-  FacingTriangleSelector facing_selector_;        // kept: no allocation per frame
-  TexelFractionEstimate texel_fraction_;          // the skin's chart triangles
+  std::vector<std::size_t> skin_objects_;               // scene object of each skin draw
+  std::vector<TriangleSubset> facing_triangles_;        // per skin draw, refilled on culled frames
+  std::vector<std::vector<char>> thin_vertices_;        // per scene object (thinVertices)
+  std::vector<TriangleSubset> never_culled_triangles_;  // per scene object, uploaded once
+  FacingTriangleSelector facing_selector_;              // kept: no allocation per frame
+  TexelFractionEstimate texel_fraction_;                // the skin's chart triangles
   std::vector<MeshDraw> hair_draws_;
   Lighting lighting_;
   glm::vec3 camera_position_head_{0.0f};
@@ -157,7 +170,11 @@ class Renderer {
   RenderTarget stretch_map_;
   DepthBuffer cull_mask_;                       // shared depth of both light maps
   std::vector<BlurPassKernel> medium_kernels_;  // for the medium LOD's pass count
-  RenderTarget final_target_;
+  RenderTarget final_target_;  // single-sample: what read-back, blits and dumps see
+  // When MSAA is on, the final pass draws here (final_target_.drawThrough) and the samples
+  // are resolved into final_target_ at the end of the pass, every frame.
+  MultisampleFramebuffer final_multisample_;
+  std::optional<double> chart_fill_;
   std::vector<BlurPassKernel> kernels_;
   Texture2D preintegrated_lut_;
   glm::vec2 lut_curvature_range_{0.0f, 1.0f};

@@ -114,7 +114,7 @@ std::vector<float> Renderer::lightMapLinear() const {
 }
 
 std::size_t Renderer::renderTargetBytes() const {
-  std::size_t total = final_target_.bytes();
+  std::size_t total = final_target_.bytes() + final_multisample_.bytes();
   if (shadow_map_) total += shadow_map_.bytes();
   if (cull_mask_) total += cull_mask_.bytes();
   for (const auto& lm : light_map_) {

@@ -8,19 +8,21 @@ namespace skin {
 BoundingSphere headBoundingSphere(const Scene& scene) {
   const bool has_skin = std::any_of(scene.objects.begin(), scene.objects.end(),
                                     [](const SceneObject& o) { return o.role == MeshRole::kSkin; });
-  Bounds bounds;
+  // In double: a head 100 km from the origin has float world coordinates only good to ~8 mm,
+  // and the centre and radius place the shadow map's texels and the cull mask.
+  glm::dvec3 lo(0.0), hi(0.0);
   bool first = true;
   for (const SceneObject& object : scene.objects) {
     if (has_skin && object.role != MeshRole::kSkin) continue;
+    const glm::dmat4 model(object.model);
     for (const glm::vec3& p : object.mesh.positions) {
-      const glm::vec3 w = glm::vec3(object.model * glm::vec4(p, 1.0f));
-      bounds.min = first ? w : glm::min(bounds.min, w);
-      bounds.max = first ? w : glm::max(bounds.max, w);
+      const glm::dvec3 w = glm::dvec3(model * glm::dvec4(glm::dvec3(p), 1.0));
+      lo = first ? w : glm::min(lo, w);
+      hi = first ? w : glm::max(hi, w);
       first = false;
     }
   }
-  if (first) bounds = Bounds{};
-  return {glm::dvec3(bounds.center()), std::max(static_cast<double>(bounds.radius()), 1e-3)};
+  return {0.5 * (lo + hi), std::max(0.5 * glm::length(hi - lo), 1e-3)};
 }
 
 bool sphereInFrustum(const glm::dmat4& view_projection, const glm::dvec3& center, double radius) {
@@ -59,7 +61,7 @@ HeadView viewOfHead(const glm::dmat4& head_view_projection, const glm::dvec3& ca
 
 const std::vector<std::uint32_t>& FacingTriangleSelector::select(
     const Mesh& mesh, const MeshPlacement& placement, const glm::vec3& camera_position_head,
-    float cull_margin) {
+    float cull_margin, const std::vector<char>& thin) {
   const float keep_above = -cull_margin - kFacingSlack;
   const std::size_t n = mesh.positions.size();
   vertex_facing_.assign(n, 1);
@@ -69,6 +71,7 @@ const std::vector<std::uint32_t>& FacingTriangleSelector::select(
     const glm::vec3 p = glm::vec3(placement.object_to_head * glm::vec4(mesh.positions[v], 1.0f));
     const float cosine = glm::dot(nn, glm::normalize(camera_position_head - p));
     vertex_facing_[v] = !(cosine <= keep_above);  // NaN stays in: the texels decide
+    if (v < thin.size() && thin[v]) vertex_facing_[v] = 1;
   }
   indices_.clear();
   for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
@@ -81,7 +84,37 @@ const std::vector<std::uint32_t>& FacingTriangleSelector::select(
   return indices_;
 }
 
-void TexelFractionEstimate::addMesh(const Mesh& mesh, std::size_t placement) {
+std::vector<char> thinVertices(const Mesh& mesh, const Image* kernel_size_map) {
+  std::vector<char> thin;
+  if (!kernel_size_map || kernel_size_map->empty() || kernel_size_map->width <= 0 ||
+      kernel_size_map->height <= 0) {
+    return thin;
+  }
+  const Image& map = *kernel_size_map;
+  const auto& uv = mesh.lightMapUv();
+  thin.assign(mesh.positions.size(), 0);
+  for (std::size_t v = 0; v < thin.size() && v < uv.size(); ++v) {
+    if (!std::isfinite(uv[v].x) || !std::isfinite(uv[v].y)) continue;
+    const int x = std::clamp(static_cast<int>(uv[v].x * map.width), 0, map.width - 1);
+    const int y = std::clamp(static_cast<int>(uv[v].y * map.height), 0, map.height - 1);
+    thin[v] = map.at(x, y, 0) / 128.0f >= kThinKernelMultiplier;
+  }
+  return thin;
+}
+
+std::vector<std::uint32_t> thinTriangles(const Mesh& mesh, const std::vector<char>& thin) {
+  std::vector<std::uint32_t> indices;
+  const std::size_t n = std::min(thin.size(), mesh.positions.size());
+  for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
+    const std::uint32_t a = mesh.indices[t], b = mesh.indices[t + 1], c = mesh.indices[t + 2];
+    if (a >= n || b >= n || c >= n) continue;
+    if (thin[a] || thin[b] || thin[c]) indices.insert(indices.end(), {a, b, c});
+  }
+  return indices;
+}
+
+void TexelFractionEstimate::addMesh(const Mesh& mesh, std::size_t placement,
+                                    const std::vector<char>& thin) {
   const auto& uv = mesh.lightMapUv();
   const bool has_normals = mesh.normals.size() == mesh.positions.size();
   for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
@@ -96,8 +129,10 @@ void TexelFractionEstimate::addMesh(const Mesh& mesh, std::size_t placement) {
     const glm::vec3 n = has_normals ? mesh.normals[a] + mesh.normals[b] + mesh.normals[c]
                                     : glm::cross(mesh.positions[b] - mesh.positions[a],
                                                  mesh.positions[c] - mesh.positions[a]);
-    triangles_.push_back(
-        {n, (mesh.positions[a] + mesh.positions[b] + mesh.positions[c]) / 3.0f, area, placement});
+    const bool is_thin = (a < thin.size() && thin[a]) || (b < thin.size() && thin[b]) ||
+                         (c < thin.size() && thin[c]);
+    triangles_.push_back({n, (mesh.positions[a] + mesh.positions[b] + mesh.positions[c]) / 3.0f,
+                          area, placement, is_thin});
     uv_area_total_ += area;
   }
 }
@@ -112,7 +147,7 @@ double TexelFractionEstimate::fraction(const std::vector<MeshPlacement>& placeme
     const glm::vec3 n = glm::normalize(placement.normal_matrix * t.normal_object);
     const glm::vec3 p = glm::vec3(placement.object_to_head * glm::vec4(t.centroid_object, 1.0f));
     const glm::vec3 v = glm::normalize(camera_position_head - p);
-    if (glm::dot(n, v) > -cull_margin) kept += t.uv_area;
+    if (t.thin || glm::dot(n, v) > -cull_margin) kept += t.uv_area;
   }
   return kept / uv_area_total_;
 }

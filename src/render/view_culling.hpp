@@ -59,15 +59,27 @@ constexpr float kFacingSlack = 0.1f;
 class FacingTriangleSelector {
  public:
   // Missing normals count as (0, 0, 1), as MeshBuffer uploads them; triangles that index past
-  // the mesh are left out. The result lives until the next call.
+  // the mesh are left out; vertices flagged in `thin` (thinVertices) always count as facing.
+  // The result lives until the next call.
   const std::vector<std::uint32_t>& select(const Mesh& mesh, const MeshPlacement& placement,
-                                           const glm::vec3& camera_position_head,
-                                           float cull_margin);
+                                           const glm::vec3& camera_position_head, float cull_margin,
+                                           const std::vector<char>& thin = {});
 
  private:
   std::vector<char> vertex_facing_;
   std::vector<std::uint32_t> indices_;
 };
+
+// Thin, translucent skin (ears, where the kernel-size map is near 2x) is never culled: its blur
+// support wraps round a rim a millimetre or two in radius, so within the blur radius the normal
+// turns further than any angle margin allows, and the visible side would lose the light that
+// scatters in from the other. Texels at or above this multiplier keep their place in the mask.
+constexpr float kThinKernelMultiplier = 1.75f;
+// Per vertex of `mesh`: 1 where the 8-bit kernel-size map (128 = 1x) at the vertex's light-map
+// UV is at least kThinKernelMultiplier. Empty when there is no map.
+std::vector<char> thinVertices(const Mesh& mesh, const Image* kernel_size_map);
+// The triangles (index triples) with a thin vertex: the cull pass keeps all their texels.
+std::vector<std::uint32_t> thinTriangles(const Mesh& mesh, const std::vector<char>& thin);
 
 // The fraction of the light map's chart texels the cull mask keeps, estimated from the skin
 // triangles' UV areas and the facing of each triangle's centroid (FrameStats::texel_fraction).
@@ -75,7 +87,8 @@ class TexelFractionEstimate {
  public:
   // Adds the light-map chart triangles of `mesh`, which fraction() finds at
   // placements[placement].
-  void addMesh(const Mesh& mesh, std::size_t placement);
+  // Triangles with a vertex flagged in `thin` are always kept.
+  void addMesh(const Mesh& mesh, std::size_t placement, const std::vector<char>& thin = {});
   // 0 when no chart area was added.
   double fraction(const std::vector<MeshPlacement>& placements,
                   const glm::vec3& camera_position_head, float cull_margin) const;
@@ -87,6 +100,7 @@ class TexelFractionEstimate {
     glm::vec3 centroid_object;
     double uv_area;
     std::size_t placement;
+    bool thin;
   };
   std::vector<UvTriangle> triangles_;
   double uv_area_total_ = 0.0;

@@ -56,6 +56,8 @@ GpuLimits gpuLimitsOf(const GlCapabilities& caps) {
   limits.max_texture_size = caps.max_texture_size;
   limits.float_render_targets = caps.half_float_render_targets;
   limits.renderer = caps.renderer;
+  limits.max_samples = caps.max_samples;
+  limits.color_sample_counts = caps.rgba8_sample_counts;
   return limits;
 }
 
@@ -82,6 +84,7 @@ RenderSettings resolveRenderSettings(const BoardConfig& board, const std::string
   if (o.dilation) s.dilation = *o.dilation;
   if (o.blur_radius_scale) s.blur_radius_scale = *o.blur_radius_scale;
   if (o.cull) s.cull = *o.cull;
+  if (o.msaa_samples) s.msaa_samples = *o.msaa_samples;
   return s;
 }
 
@@ -102,6 +105,19 @@ void checkSettingsFitContext(const RenderSettings& settings, const GlCapabilitie
   }
 }
 
+std::vector<std::string> fitSettingsToContext(RenderSettings* settings,
+                                              const GlCapabilities& caps) {
+  std::vector<std::string> warnings;
+  const int fitted = fitMsaaSamples(settings->msaa_samples, caps.rgba8_sample_counts);
+  if (fitted != settings->msaa_samples) {
+    warnings.push_back("--msaa " + std::to_string(settings->msaa_samples) + " lowered to " +
+                       std::to_string(fitted) + ": " + sampleCountsText(gpuLimitsOf(caps)) +
+                       " on \"" + caps.renderer + "\"");
+    settings->msaa_samples = fitted;
+  }
+  return warnings;
+}
+
 ContextSetup resolveForContext(BoardSetup before, const SetupRequest& request,
                                const GlCapabilities& caps, const SimulatedClock* script_clock) {
   BoardConfig board = std::move(before.board);
@@ -109,6 +125,7 @@ ContextSetup resolveForContext(BoardSetup before, const SetupRequest& request,
   QualitySelection quality = openQualitySelection(board, request.quality, script_clock);
   for (std::string& w : quality.takeWarnings()) warnings.push_back(std::move(w));
   RenderSettings settings = resolveRenderSettings(board, quality.preset(), request.overrides);
+  for (std::string& w : fitSettingsToContext(&settings, caps)) warnings.push_back(std::move(w));
   return {std::move(board), std::move(quality), settings, std::move(warnings)};
 }
 

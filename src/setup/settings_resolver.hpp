@@ -42,6 +42,7 @@ struct SettingsOverrides {
   std::optional<bool> dilation;
   std::optional<float> blur_radius_scale;
   std::optional<bool> cull;
+  std::optional<int> msaa_samples;  // --msaa: 1, 2, 4, 8 or 16
 };
 
 // Everything a command asks of the resolver.
@@ -88,11 +89,16 @@ RenderSettings resolveRenderSettings(const BoardConfig& board, const std::string
 // map or shadow map exceeds GL_MAX_TEXTURE_SIZE or the size GL_MAX_RENDERBUFFER_SIZE.
 void checkSettingsFitContext(const RenderSettings& settings, const GlCapabilities& caps);
 
+// Lowers what an override asked beyond the context and the fitted board could not: --msaa
+// above the sample counts the final image's colour renderbuffer takes (GL_MAX_SAMPLES and
+// the format's own counts). One warning line per change.
+std::vector<std::string> fitSettingsToContext(RenderSettings* settings, const GlCapabilities& caps);
+
 struct ContextSetup {
   BoardConfig board;                  // fitted to the context
   QualitySelection quality;           // the preset in use and the switch that may change it
-  RenderSettings settings;            // at quality.preset(), overrides applied
-  std::vector<std::string> warnings;  // the fit's, then the switch's, one line each
+  RenderSettings settings;            // at quality.preset(), overrides applied, fitted
+  std::vector<std::string> warnings;  // the fit's, the switch's, the settings', one line each
 };
 // `script_clock` drives a --gpio-script (the caller advances it with the frame clock) and must
 // outlive the result. Throws BadOption for an unusable --gpio-script.
