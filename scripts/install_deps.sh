@@ -12,6 +12,7 @@ packages=(
   libgpiod-dev libdrm-dev libgbm-dev                    # libgpiod 1.6 (switch); KMS/GBM kiosk output
   python3-glad                                          # GL loader generator
   libgtest-dev
+  python3-matplotlib python3-numpy                      # scripts/make_readme_pictures.sh
 )
 if [ "${1:-}" = "--fuzz" ]; then packages+=(clang libclang-rt-14-dev); fi
 missing=()

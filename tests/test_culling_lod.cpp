@@ -7,6 +7,7 @@
 #include "gl_test_env.hpp"
 #include "render/camera_rig.hpp"
 #include "render/renderer.hpp"
+#include "render/view_culling.hpp"
 #include "scene/default_head.hpp"
 
 namespace skin {
@@ -45,6 +46,13 @@ int count(const FrameStats& stats, const std::string& name) {
 
 class CullingTest : public test::GlTest {
  protected:
+  // The camera distance at which this head looks as big as the LOD's reference head at
+  // `equivalent_m` (thresholds are in those equivalent metres, and the equivalent distance is
+  // proportional to the real one), so the test follows the head's size instead of assuming it.
+  static double distanceFor(const Renderer& r, double equivalent_m) {
+    return equivalent_m / equivalentDistance(1.0, r.headRadius(),
+                                             static_cast<double>(r.camera().vertical_fov_deg));
+  }
   void place(Renderer& r, double distance, double orbit_deg, bool look_away = false) {
     OrbitCamera orbit;
     orbit.distance_m = distance;
@@ -105,12 +113,12 @@ TEST_F(CullingTest, LodRunsTheConfiguredPassCountAtEachDistance) {
   place(r, 0.6, 0.0);
   EXPECT_EQ(count(r.renderFrame(), "blur"), 3);
   // Thresholds are in equivalent metres (the reference head's distance at the same projected
-  // size); this head's bounding radius is ~0.18 m, so 3.5 m is ~2.2 equivalent metres: medium.
-  place(r, 3.5, 0.0);
+  // size): medium from 1.5, far from 4.0 (plus 10% hysteresis on the way out).
+  place(r, distanceFor(r, 2.2), 0.0);
   FrameStats medium = r.renderFrame();
   EXPECT_EQ(medium.lod, LodLevel::kMedium);
   EXPECT_EQ(count(medium, "blur"), 1);
-  place(r, 8.0, 0.0);  // far
+  place(r, distanceFor(r, 5.0), 0.0);  // far
   FrameStats first_far = r.renderFrame();
   EXPECT_EQ(first_far.lod, LodLevel::kFar);
   // The first far frame refreshes, without culling, so the light map it leaves is complete.
@@ -120,22 +128,32 @@ TEST_F(CullingTest, LodRunsTheConfiguredPassCountAtEachDistance) {
 }
 
 TEST_F(CullingTest, FarHeadsReuseTheLightMapByteForByteButSpecularFollowsTheCamera) {
-  Renderer r(caps(), head(), settings(true));
-  place(r, 8.0, 0.0);
+  // Skin only: the eyes (role opaque) are shaded directly, so a scene with them redraws the
+  // shadow map for them every frame (checked below).
+  Renderer r(caps(), makeDefaultHeadScene({24, 128, 64, false, false}), settings(true));
+  place(r, distanceFor(r, 5.0), 0.0);
   r.renderFrame();  // refresh
   const auto light_map = r.lightMapLinear();
   const auto image = r.finalImageRgba8();
-  place(r, 8.0, 25.0);  // the camera moves, still far
+  place(r, distanceFor(r, 5.0), 25.0);  // the camera moves, still far
   const FrameStats reused = r.renderFrame();
   EXPECT_TRUE(reused.light_map_reused);
   EXPECT_EQ(passNames(reused), std::vector<std::string>{"final"});
   EXPECT_EQ(r.lightMapLinear(), light_map);
   EXPECT_NE(r.finalImageRgba8(), image);
+
+  Renderer with_eyes(caps(), head(), settings(true));
+  place(with_eyes, distanceFor(with_eyes, 5.0), 0.0);
+  with_eyes.renderFrame();
+  place(with_eyes, distanceFor(with_eyes, 5.0), 25.0);
+  const FrameStats eyes_reused = with_eyes.renderFrame();
+  EXPECT_TRUE(eyes_reused.light_map_reused);
+  EXPECT_EQ(passNames(eyes_reused), (std::vector<std::string>{"shadow", "final"}));
 }
 
 TEST_F(CullingTest, NewLightsRefreshEvenWhenFar) {
   Renderer r(caps(), head(), settings(true));
-  place(r, 8.0, 0.0);
+  place(r, distanceFor(r, 5.0), 0.0);
   r.renderFrame();
   EXPECT_TRUE(r.renderFrame().light_map_reused);
   auto lights = r.lights();

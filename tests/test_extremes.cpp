@@ -15,6 +15,7 @@
 
 #include "fp16_blur_model.hpp"
 #include "gl_test_env.hpp"
+#include "head_regions.hpp"
 #include "passes/poisson_blur_pass.hpp"
 #include "passes/stretch_map_pass.hpp"
 #include "render/camera_rig.hpp"
@@ -568,19 +569,22 @@ TEST_F(ExtremesTest, LightExactlyBehindTheHeadLightsOnlyTheBack) {
   for (bool shadow : {false, true}) {
     Scene scene = smallHead();
     scene.lights = {test::light({0, 0, -1}, 1.0f, shadow)};
+    scene.ambient = {};  // the directional light alone: the ambient would light the face too
     const Frame f = render(caps(), scene, smallSettings(64, 2));
     ASSERT_TRUE(allFinite(f.light_map));
     EXPECT_TRUE(saneImage(f.image));
-    auto in_chart = [&](int face) {
-      const ChartRect chart = defaultHeadChart(face);
-      return [&f, chart](int x, int y) {
-        const glm::vec2 st =
-            (glm::vec2(x + 0.5f, y + 0.5f) / float(f.size) - chart.origin) / chart.size;
-        return st.x > 0.1f && st.y > 0.1f && st.x < 0.9f && st.y < 0.9f &&
+    // The face: within 60 degrees of +Z (whose normals all face forward); the back: within 60
+    // degrees of -Z. Elevations within 30 degrees of level, covered texels only.
+    auto region = [&f](bool back_of_head) {
+      return [&f, back_of_head](int x, int y) {
+        const test::HeadTexel t = test::headTexel(x, y, f.size);
+        const float from_axis =
+            back_of_head ? 180.0f - std::abs(t.azimuth_deg) : std::abs(t.azimuth_deg);
+        return t.on_skin && from_axis < 60.0f && std::abs(t.elevation_deg) < 30.0f &&
                test::texel(f.light_map, f.size, x, y)[3] > 0.5f;
       };
     };
-    const TexelStats face = stats(f, in_chart(4)), back = stats(f, in_chart(5));
+    const TexelStats face = stats(f, region(false)), back = stats(f, region(true));
     EXPECT_GT(back.mean.r, 0.5);
     EXPECT_LT(face.mean.r, 0.02 * back.mean.r);
     // The camera looks at the face: no light reaches it, no specular either: near black.
@@ -909,7 +913,6 @@ TEST_F(ExtremesTest, ShadowBiasNeitherAcnesNorPeterPans) {
 
 TEST_F(ExtremesTest, HeadOneKilometreFromTheOriginGivesTheSameLightMap) {
   const Scene at_origin = smallHead();
-  const Frame reference = render(caps(), at_origin, smallSettings(64, 2));
   for (glm::vec3 offset :
        {glm::vec3(1000, 0, 0), glm::vec3(-700, 500, 700), glm::vec3(0, 0, 1e5f)}) {
     SCOPED_TRACE("offset " + std::to_string(glm::length(offset)) + " m");
@@ -917,6 +920,14 @@ TEST_F(ExtremesTest, HeadOneKilometreFromTheOriginGivesTheSameLightMap) {
     for (auto& o : far.objects) o.model = glm::translate(glm::mat4(1.0f), offset) * o.model;
     far.camera.position += offset;
     far.camera.target += offset;
+    // The scene's camera is float: 100 km out its position is only good to ~4 mm (half an ulp
+    // of 1e5), which moves the cull mask's edge. The reference sees the camera exactly where
+    // the far one ended up, relative to the head, so what is compared is the renderer's own
+    // precision, not the input's rounding.
+    Scene near = at_origin;
+    near.camera.position = glm::vec3(glm::dvec3(far.camera.position) - glm::dvec3(offset));
+    near.camera.target = glm::vec3(glm::dvec3(far.camera.target) - glm::dvec3(offset));
+    const Frame reference = render(caps(), near, smallSettings(64, 2));
     const Frame f = render(caps(), far, smallSettings(64, 2));
     ASSERT_TRUE(allFinite(f.light_map));
     EXPECT_TRUE(saneImage(f.image));

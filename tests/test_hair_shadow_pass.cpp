@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "gl_test_env.hpp"
+#include "head_regions.hpp"
 #include "render/renderer.hpp"
 #include "scene/default_head.hpp"
 #include "test_scenes.hpp"
@@ -76,16 +77,21 @@ TEST_F(HairShadowTest, DefaultHeadsFringeDimsTheForehead) {
   RenderSettings s = small();
   s.light_map_size = 256;
   auto foreheadLight = [&](bool hair) {
-    Renderer r(caps(), makeDefaultHeadScene({24, 128, 64, hair}), s);
+    Scene scene = makeDefaultHeadScene({24, 128, 64, hair});
+    scene.ambient = {};  // the shadowed lights alone: the ambient is unshadowed
+    Renderer r(caps(), scene, s);
     r.renderFrame();
     const auto map = r.lightMapLinear();
-    // Sum over the face chart's upper part (the forehead under the fringe).
-    const ChartRect chart = defaultHeadChart(4);
+    // Sum over the forehead under the fringe: the cards hang from elevation 47 to 28 degrees
+    // over azimuths within 50 degrees of the midline.
     double sum = 0;
     for (int y = 0; y < 256; ++y) {
       for (int x = 0; x < 256; ++x) {
-        const glm::vec2 st = (glm::vec2(x + 0.5f, y + 0.5f) / 256.0f - chart.origin) / chart.size;
-        if (st.x < 0.2f || st.x > 0.8f || st.y < 0.7f || st.y > 0.95f) continue;
+        const test::HeadTexel t = test::headTexel(x, y, 256);
+        if (!t.on_skin || std::abs(t.azimuth_deg) > 40.0f || t.elevation_deg < 30.0f ||
+            t.elevation_deg > 45.0f) {
+          continue;
+        }
         sum += test::texel(map, 256, x, y)[1];
       }
     }

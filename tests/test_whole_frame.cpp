@@ -2,11 +2,16 @@
 // light, softened by the blur, and holding no more GL objects after a frame than before.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdlib>
+#include <functional>
+
 #include <cmath>
 
 #include "base/image_io.hpp"
 #include "gl/objects.hpp"
 #include "gl_test_env.hpp"
+#include "head_regions.hpp"
 #include "render/renderer.hpp"
 #include "scene/default_head.hpp"
 #include "test_scenes.hpp"
@@ -35,20 +40,20 @@ class WholeFrameTest : public test::GlTest {
     DirectionalLight key = scene.lights[0];
     key.casts_shadow = shadow;
     scene.lights = {key};
+    scene.ambient = {};
     Renderer renderer(caps(), scene, smallSettings(blur_passes));
     renderer.renderFrame();
     return renderer.lightMapLinear();
   }
-  // Texels of chart `face` where the shadowed key light is < 30% of the unshadowed one.
+  // Texels of the skull in `region` where the shadowed key light is < 30% of the unshadowed one.
   static int shadowedTexels(const std::vector<float>& shadowed, const std::vector<float>& open,
-                            int face, float min_lit) {
-    const ChartRect chart = defaultHeadChart(face);
+                            const std::function<bool(const test::HeadTexel&)>& region,
+                            float min_lit) {
     int count = 0;
     for (int y = 0; y < kLightMap; ++y) {
       for (int x = 0; x < kLightMap; ++x) {
-        const glm::vec2 st =
-            (glm::vec2(x + 0.5f, y + 0.5f) / float(kLightMap) - chart.origin) / chart.size;
-        if (st.x < 0 || st.y < 0 || st.x > 1 || st.y > 1) continue;
+        const test::HeadTexel t = test::headTexel(x, y, kLightMap);
+        if (!t.on_skin || !region(t)) continue;
         const float lit = test::texel(open, kLightMap, x, y)[1];
         const float dim = test::texel(shadowed, kLightMap, x, y)[1];
         if (lit > min_lit && dim < 0.3f * lit) ++count;
@@ -71,22 +76,53 @@ TEST_F(WholeFrameTest, DefaultHeadIsFiniteAndFillsTheFrame) {
   EXPECT_LT(head, 200 * 120 / 2);
 }
 
+// The default render as users get it: the light map's charts (dilation ring included) cover
+// at least three quarters of it at the medium preset's 1024², and the final image is
+// multisampled where the context offers 4 samples (llvmpipe does, on EGL and OSMesa alike).
+TEST_F(WholeFrameTest, DefaultHeadFillsTheLightMapAndIsMultisampled) {
+  RenderSettings s = smallSettings(2);
+  s.light_map_size = 1024;
+  s.msaa_samples = 4;
+  Renderer renderer(caps(), makeDefaultHeadScene(), s);
+  renderer.renderFrame();
+  ASSERT_TRUE(renderer.chartFill());
+  EXPECT_GE(*renderer.chartFill(), 0.75);
+  EXPECT_LE(*renderer.chartFill(), 1.0);
+  const bool four = std::find(caps().rgba8_sample_counts.begin(), caps().rgba8_sample_counts.end(),
+                              4) != caps().rgba8_sample_counts.end();
+  if (four) {
+    EXPECT_EQ(renderer.msaaSamples(), 4);
+  } else {
+    EXPECT_EQ(renderer.msaaSamples(), 1);
+  }
+  if (std::getenv("CI")) EXPECT_TRUE(four) << "CI's llvmpipe offers 4x MSAA on both platforms";
+}
+
 TEST_F(WholeFrameTest, NoseShadowsTheFaceAndEarShadowsTheSideOfTheHead) {
   const auto shadowed = keyLightMap(true, 0);
   const auto open = keyLightMap(false, 0);
-  // The key light comes from the upper left front: the nose shades the face chart (+Z, 4);
-  // the left ear shades the scalp just behind it on the side chart (-X, 1), where the light
-  // is already grazing (N.L ~ 0.15), before the ear's own back slope turns away from it.
-  EXPECT_GT(shadowedTexels(shadowed, open, 4, 0.3f), 40);
-  EXPECT_GT(shadowedTexels(shadowed, open, 1, 0.1f), 15);
-  // Away from the nose and ears (the crown, chart +Y) nothing casts.
-  EXPECT_EQ(shadowedTexels(shadowed, open, 2, 0.3f), 0);
+  // The key light comes from the upper left front (azimuth -38 degrees, elevation 27): the nose
+  // shades the face to its lower right, the lids and the brow shade the eyes' corners; the
+  // left ear (-X) shades the scalp just behind it, where the light is already grazing, before
+  // the scalp's own slope turns away from the light. Regions by where they are on the skin:
+  // the face within 40 degrees of the midline, the scalp 100..140 degrees round to the left.
+  auto face = [](const test::HeadTexel& t) {
+    return std::abs(t.azimuth_deg) < 40.0f && t.elevation_deg > -45.0f && t.elevation_deg < 20.0f;
+  };
+  auto behind_left_ear = [](const test::HeadTexel& t) {
+    return t.azimuth_deg < -100.0f && t.azimuth_deg > -140.0f && std::abs(t.elevation_deg) < 25.0f;
+  };
+  auto crown = [](const test::HeadTexel& t) { return t.elevation_deg > 60.0f; };
+  EXPECT_GT(shadowedTexels(shadowed, open, face, 0.3f), 40);
+  EXPECT_GT(shadowedTexels(shadowed, open, behind_left_ear, 0.1f), 15);
+  // Away from the nose and ears (the crown) nothing casts.
+  EXPECT_EQ(shadowedTexels(shadowed, open, crown, 0.3f), 0);
 }
 
 TEST_F(WholeFrameTest, BlurSoftensTheShadowEdge) {
   // Count texels in the penumbra (between 20% and 80% of the lit value) on the face chart.
   auto penumbra = [&](const std::vector<float>& shadowed, const std::vector<float>& open) {
-    const ChartRect chart = defaultHeadChart(4);
+    const ChartRect chart = defaultHeadChart(HeadChart::kFace);
     int count = 0;
     for (int y = 0; y < kLightMap; ++y) {
       for (int x = 0; x < kLightMap; ++x) {
@@ -166,13 +202,18 @@ TEST_F(WholeFrameTest, PreintegratedScattersRedPastTheTerminatorWithoutALightMap
   const auto a = plain.finalImageRgba8();
   const auto b = pre.finalImageRgba8();
   // The ring integral returns light past N.L = 0, more for red than for blue (the profile's
-  // red is widest), and never more than Lambert gives on the lit side: the red excess sits
-  // where plain is dark.
+  // red is widest): the red excess sits where plain is dark. Counted where plain is dark
+  // (red below a quarter): on the lit side the integral takes light away where the surface is
+  // curved (nose, lids, lips, the rims of the thin ears), which a whole-image sum would mix in.
   double red_gain = 0, blue_gain = 0;
+  int dark = 0;
   for (std::size_t i = 0; i < a.size(); i += 4) {
+    if (a[i] >= 64) continue;
+    ++dark;
     red_gain += b[i] - a[i];
     blue_gain += b[i + 2] - a[i + 2];
   }
+  ASSERT_GT(dark, 100);
   EXPECT_GT(red_gain, 0.0);
   EXPECT_GT(red_gain, blue_gain);
 }

@@ -2,99 +2,324 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <vector>
 
 #include "base/tone_map.hpp"
+#include "scene/head/head_atlas.hpp"
+#include "scene/head/head_shape.hpp"
+#include "scene/head/head_textures.hpp"
+#include "scene/mesh_tools.hpp"
 
 namespace skin {
 namespace {
 
-// Ellipsoid half-extents of the skull (x: ear to ear, y: chin to crown, z: back to front).
-constexpr glm::vec3 kSkull{0.074f, 0.100f, 0.092f};
+using head::kBandBottom;
+using head::kBandTop;
+using head::kFaceHalfAzimuth;
+using head::kPi;
 
-float gaussian(float x, float sigma) {
-  return std::exp(-0.5f * x * x / (sigma * sigma));
-}
+// The band's grid is densest at the middle of the face (between the nose tip and the mouth),
+// where it is 0.45 of the uniform spacing.
+constexpr float kFaceCentreElevation = -0.35f;
+constexpr float kFaceWarp = 0.55f;
 
 float smoothstep(float e0, float e1, float x) {
   const float t = std::clamp((x - e0) / (e1 - e0), 0.0f, 1.0f);
   return t * t * (3.0f - 2.0f * t);
 }
 
-// Cube face → direction on the unit sphere for face coordinates s, t in [0, 1].
-glm::vec3 faceDirection(int face, float s, float t) {
-  const float a = 2.0f * s - 1.0f;
-  const float b = 2.0f * t - 1.0f;
-  glm::vec3 p;
-  switch (face) {
-    case 0:
-      p = {1.0f, b, -a};
-      break;  // +X: right ear side
-    case 1:
-      p = {-1.0f, b, a};
-      break;  // -X: left ear side
-    case 2:
-      p = {a, 1.0f, -b};
-      break;  // +Y: crown
-    case 3:
-      p = {a, -1.0f, b};
-      break;  // -Y: under the chin
-    case 4:
-      p = {a, b, 1.0f};
-      break;  // +Z: face
-    default:
-      p = {-a, b, -1.0f};
-      break;  // -Z: back of the head
-  }
-  return glm::normalize(p);
-}
-
-glm::vec3 surfacePoint(const glm::vec3& d) {
-  return d * defaultHeadRadius(d);
-}
-
-// Outward normal from the surface function by central differences on the sphere, so the
-// duplicated vertices along chart seams get identical normals.
-glm::vec3 surfaceNormal(const glm::vec3& d) {
-  const glm::vec3 helper = std::abs(d.y) < 0.9f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0);
-  const glm::vec3 t1 = glm::normalize(glm::cross(helper, d));
-  const glm::vec3 t2 = glm::cross(d, t1);
-  const float eps = 1e-3f;
-  const glm::vec3 du =
-      surfacePoint(glm::normalize(d + eps * t1)) - surfacePoint(glm::normalize(d - eps * t1));
-  const glm::vec3 dv =
-      surfacePoint(glm::normalize(d + eps * t2)) - surfacePoint(glm::normalize(d - eps * t2));
-  glm::vec3 n = glm::normalize(glm::cross(du, dv));
-  if (glm::dot(n, d) < 0.0f) n = -n;
-  return n;
-}
-
 std::uint8_t toByte(float v) {
   return static_cast<std::uint8_t>(std::clamp(v, 0.0f, 1.0f) * 255.0f + 0.5f);
 }
 
-// Inverse of the atlas layout: the chart a UV falls on and its face coordinates. UVs in a
-// gutter take the nearest chart's edge, so the textures are dilated into the gutters and
-// mipmapping and bilinear filtering never mix a gutter colour into a chart's border.
-void atlasToFace(const glm::vec2& uv, int* face, float* s, float* t) {
-  float best = 1e9f;
-  for (int f = 0; f < 6; ++f) {
-    const ChartRect r = defaultHeadChart(f);
-    const glm::vec2 st = (uv - r.origin) / r.size;
-    const glm::vec2 clamped = glm::clamp(st, glm::vec2(0.0f), glm::vec2(1.0f));
-    const float distance = glm::length((st - clamped) * r.size);
-    if (distance < best) {
-      best = distance;
-      *face = f;
-      *s = clamped.x;
-      *t = clamped.y;
+// Evenly spaced values from a to b, both ends exact (so shared chart borders get bit-identical
+// parameters, hence bit-identical positions and normals: the mesh is closed).
+std::vector<float> spaced(float a, float b, int intervals) {
+  std::vector<float> values(static_cast<std::size_t>(intervals) + 1);
+  for (int i = 0; i <= intervals; ++i) values[i] = a + (b - a) * i / intervals;
+  values.front() = a;
+  values.back() = b;
+  return values;
+}
+
+// Like spaced(), but denser around `centre` (in [a, b]): each side runs centre + (end - centre) *
+// ((1 - c) t + c t^3) for uniform t, so the spacing at the centre is (1 - c) of the uniform one
+// and grows towards the ends. The face's features (nose, lids, lips) are curved on a scale of
+// millimetres; the sides of the head are not.
+std::vector<float> spacedDenserAt(float a, float b, float centre, float c, int intervals) {
+  const int below = std::clamp(static_cast<int>(std::lround(intervals * (centre - a) / (b - a))), 1,
+                               intervals - 1);
+  std::vector<float> values;
+  values.reserve(static_cast<std::size_t>(intervals) + 1);
+  for (int i = below; i >= 1; --i) {
+    const float t = static_cast<float>(i) / below;
+    values.push_back(centre + (a - centre) * ((1.0f - c) * t + c * t * t * t));
+  }
+  for (int i = 0; i <= intervals - below; ++i) {
+    const float t = static_cast<float>(i) / (intervals - below);
+    values.push_back(centre + (b - centre) * ((1.0f - c) * t + c * t * t * t));
+  }
+  values.front() = a;
+  values.back() = b;
+  return values;
+}
+
+void addQuad(Mesh& mesh, std::uint32_t a, std::uint32_t b, std::uint32_t c, std::uint32_t d) {
+  mesh.indices.insert(mesh.indices.end(), {a, b, c, a, c, d});
+}
+
+// The head's grid resolution, derived from DefaultHeadOptions::grid (quads per 90 degrees of
+// elevation) so that quads are about square on the skin.
+struct HeadGrid {
+  std::vector<float> azimuths;  // around the band: the face's columns, then the back's
+  int face_columns = 0;
+  std::vector<float> elevations;  // the band's rows, bottom to top
+  int crown_rings = 0;
+  int neck_rings = 0;
+  int ear_rings = 0;
+  int ear_segments = 0;
+};
+HeadGrid headGrid(int grid) {
+  HeadGrid g;
+  const float per_radian = grid / (0.5f * kPi);
+  const int rows =
+      std::max(2, static_cast<int>(std::lround((kBandTop - kBandBottom) * per_radian)));
+  // The band's circumference at ear level is about 0.8 of the meridian's arc per radian.
+  const int face_columns =
+      std::max(2, static_cast<int>(std::lround(2.0f * kFaceHalfAzimuth * per_radian * 0.8f)));
+  const int back_columns = std::max(
+      2, static_cast<int>(std::lround(2.0f * (kPi - kFaceHalfAzimuth) * per_radian * 0.8f)));
+  g.elevations = spacedDenserAt(kBandBottom, kBandTop, kFaceCentreElevation, kFaceWarp, rows);
+  g.face_columns = face_columns;
+  g.azimuths = spacedDenserAt(-kFaceHalfAzimuth, kFaceHalfAzimuth, 0.0f, kFaceWarp, face_columns);
+  const std::vector<float> back =
+      spaced(kFaceHalfAzimuth, 2.0f * kPi - kFaceHalfAzimuth, back_columns);
+  g.azimuths.insert(g.azimuths.end(), back.begin() + 1, back.end() - 1);  // the ring closes
+  g.crown_rings = std::max(2, static_cast<int>(std::lround((0.5f * kPi - kBandTop) * per_radian)));
+  // The neck's sides run nearly along the rays from the centre: more rings per radian.
+  g.neck_rings =
+      std::max(2, static_cast<int>(std::lround((0.5f * kPi + kBandBottom) * per_radian * 1.5f)));
+  g.ear_rings = std::max(2, grid / 5);
+  g.ear_segments = std::max(8, grid * 3 / 5);
+  return g;
+}
+
+std::uint32_t addSkinVertex(Mesh& mesh, const glm::vec3& d, const glm::vec2& uv) {
+  mesh.positions.push_back(head::skinPoint(d));
+  mesh.normals.push_back(head::skinNormal(d));
+  mesh.uv0.push_back(uv);
+  return static_cast<std::uint32_t>(mesh.positions.size() - 1);
+}
+
+void addBand(Mesh& mesh, const HeadGrid& g, HeadChart chart) {
+  const int ring = static_cast<int>(g.azimuths.size());
+  const int first = chart == HeadChart::kFace ? 0 : g.face_columns;
+  const int columns = chart == HeadChart::kFace ? g.face_columns : ring - g.face_columns;
+  const auto base = static_cast<std::uint32_t>(mesh.positions.size());
+  const int rows = static_cast<int>(g.elevations.size()) - 1;
+  for (int j = 0; j <= rows; ++j) {
+    for (int i = 0; i <= columns; ++i) {
+      const float azimuth = g.azimuths[(first + i) % ring];
+      // The UV runs on past 2 pi for the back's last column, whose position is the face's first.
+      const float uv_azimuth = first + i == ring ? 2.0f * kPi - kFaceHalfAzimuth : azimuth;
+      addSkinVertex(mesh, head::directionAt(azimuth, g.elevations[j]),
+                    head::bandUv(chart, uv_azimuth, g.elevations[j]));
+    }
+  }
+  const auto stride = static_cast<std::uint32_t>(columns + 1);
+  for (int j = 0; j < rows; ++j) {
+    for (int i = 0; i < columns; ++i) {
+      const std::uint32_t a = base + j * stride + i;
+      addQuad(mesh, a, a + 1, a + 1 + stride, a + stride);
     }
   }
 }
 
-// How "ear" a direction is, 0..1.
-float earWeight(const glm::vec3& d) {
-  const float side = smoothstep(0.55f, 0.85f, std::abs(d.x));
-  return side * gaussian(d.y - 0.02f, 0.17f) * gaussian(d.z + 0.06f, 0.14f);
+// A polar grid: one centre vertex, then `rings` rings; the last ring is the chart's border.
+// Ring k uses every stride(k)-th of `segments` angles (a power of two dividing `segments`, at
+// most halving from one ring to the next), so rings near the centre are not crowded.
+// `vertex(rho, angle index, is centre)` appends a vertex and returns it.
+void addPolarGrid(Mesh& mesh, int rings, std::size_t segments,
+                  const std::function<std::size_t(int)>& stride,
+                  const std::function<std::uint32_t(float, std::size_t, bool)>& vertex) {
+  const std::uint32_t centre = vertex(0.0f, 0, true);
+  std::vector<std::uint32_t> previous;  // indexed by angle index / previous stride
+  std::size_t previous_stride = 0;
+  for (int k = 1; k <= rings; ++k) {
+    const float rho = k == rings ? 1.0f : static_cast<float>(k) / rings;
+    const std::size_t step = stride(k);
+    const std::size_t count = segments / step;
+    std::vector<std::uint32_t> current(count);
+    for (std::size_t i = 0; i < count; ++i) current[i] = vertex(rho, i * step, false);
+    for (std::size_t i = 0; i < count; ++i) {
+      const std::size_t n = (i + 1) % count;
+      if (k == 1) {
+        mesh.indices.insert(mesh.indices.end(), {centre, current[i], current[n]});
+      } else if (previous_stride == step) {
+        addQuad(mesh, previous[i], current[i], current[n], previous[n]);
+      } else if (i % 2 == 0) {  // the inner ring has half the angles: a fan of three
+        const std::uint32_t inner_a = previous[i / 2];
+        const std::uint32_t inner_b = previous[(i / 2 + 1) % previous.size()];
+        const std::uint32_t mid = current[n];
+        const std::uint32_t outer_b = current[(i + 2) % count];
+        mesh.indices.insert(mesh.indices.end(), {inner_a, current[i], mid, inner_a, mid, inner_b,
+                                                 inner_b, mid, outer_b});
+      }
+    }
+    previous = std::move(current);
+    previous_stride = step;
+  }
+}
+
+std::size_t fullStride(int) {
+  return 1;
+}
+
+void addCap(Mesh& mesh, const HeadGrid& g, HeadChart chart) {
+  const bool crown = chart == HeadChart::kCrown;
+  const float edge = crown ? kBandTop : kBandBottom;
+  const float pole = crown ? 0.5f * kPi : -0.5f * kPi;
+  const int rings = crown ? g.crown_rings : g.neck_rings;
+  const std::size_t segments = g.azimuths.size();
+  // Ring k's circumference is k / rings of the border's: keep at least 3/4 of the border's
+  // angular density, halving towards the pole while the count stays even and >= 8.
+  auto stride = [&](int k) {
+    std::size_t step = 1;
+    while (segments % (2 * step) == 0 && segments / (2 * step) >= 8 &&
+           static_cast<float>(segments / (2 * step)) >= 0.75f * segments * k / rings) {
+      step *= 2;
+    }
+    return step;
+  };
+  // Strides may only halve from one ring to the next: clamp from the outside in.
+  std::vector<std::size_t> strides(static_cast<std::size_t>(rings) + 1, 1);
+  for (int k = rings; k >= 1; --k) {
+    strides[k] = k == rings ? stride(k) : std::min(stride(k), 2 * strides[k + 1]);
+  }
+  addPolarGrid(
+      mesh, rings, segments, [&](int k) { return strides[k]; },
+      [&](float rho, std::size_t i, bool centre) {
+        if (centre) {
+          return addSkinVertex(mesh, {0.0f, crown ? 1.0f : -1.0f, 0.0f},
+                               head::capUv(chart, 0.0f, 0.0f));
+        }
+        const float elevation = rho == 1.0f ? edge : pole + (edge - pole) * rho;
+        const float azimuth = g.azimuths[i];
+        return addSkinVertex(mesh, head::directionAt(azimuth, elevation),
+                             head::capUv(chart, rho, azimuth));
+      });
+}
+
+// An ear flap: its two faces as polar grids sharing the rim's positions; normals come from the
+// welded mesh (computeSmoothNormals), so the rim is smooth.
+Mesh makeEar(const HeadGrid& g, int side) {
+  Mesh ear;
+  const HeadChart chart = side > 0 ? HeadChart::kRightEar : HeadChart::kLeftEar;
+  for (int face : {1, -1}) {
+    const std::size_t first_index = ear.indices.size();
+    addPolarGrid(ear, g.ear_rings, static_cast<std::size_t>(g.ear_segments), fullStride,
+                 [&](float rho, std::size_t i, bool) {
+                   const float alpha = 2.0f * kPi * static_cast<float>(i) / g.ear_segments;
+                   ear.positions.push_back(head::earPoint(side, rho, alpha, face));
+                   ear.uv0.push_back(head::earUv(chart, rho, alpha, face));
+                   return static_cast<std::uint32_t>(ear.positions.size() - 1);
+                 });
+    // Wind each face counter-clockwise seen from its own side of the flap.
+    const glm::vec3 outward = static_cast<float>(face) * head::earOutward(side);
+    for (std::size_t k = first_index; k + 2 < ear.indices.size(); k += 3) {
+      const glm::vec3& a = ear.positions[ear.indices[k]];
+      const glm::vec3& b = ear.positions[ear.indices[k + 1]];
+      const glm::vec3& c = ear.positions[ear.indices[k + 2]];
+      if (glm::dot(glm::cross(b - a, c - a), outward) < 0.0f)
+        std::swap(ear.indices[k + 1], ear.indices[k + 2]);
+    }
+  }
+  computeSmoothNormals(ear);
+  return ear;
+}
+
+void append(Mesh& into, const Mesh& part) {
+  const auto base = static_cast<std::uint32_t>(into.positions.size());
+  into.positions.insert(into.positions.end(), part.positions.begin(), part.positions.end());
+  into.normals.insert(into.normals.end(), part.normals.begin(), part.normals.end());
+  into.uv0.insert(into.uv0.end(), part.uv0.begin(), part.uv0.end());
+  for (std::uint32_t i : part.indices) into.indices.push_back(base + i);
+}
+
+SceneObject makeSkin(const DefaultHeadOptions& options) {
+  SceneObject skin_object;
+  skin_object.role = MeshRole::kSkin;
+  Mesh& mesh = skin_object.mesh;
+  mesh.name = "head";
+  const HeadGrid g = headGrid(std::max(options.grid, 4));
+  addBand(mesh, g, HeadChart::kFace);
+  addBand(mesh, g, HeadChart::kBack);
+  addCap(mesh, g, HeadChart::kCrown);
+  addCap(mesh, g, HeadChart::kNeck);
+  // Wind the skull's triangles counter-clockwise seen from outside: it is star-shaped about
+  // the origin, so outside is away from it.
+  for (std::size_t k = 0; k + 2 < mesh.indices.size(); k += 3) {
+    const glm::vec3& p0 = mesh.positions[mesh.indices[k]];
+    const glm::vec3& p1 = mesh.positions[mesh.indices[k + 1]];
+    const glm::vec3& p2 = mesh.positions[mesh.indices[k + 2]];
+    if (glm::dot(glm::cross(p1 - p0, p2 - p0), p0 + p1 + p2) < 0.0f) {
+      std::swap(mesh.indices[k + 1], mesh.indices[k + 2]);
+    }
+  }
+  append(mesh, makeEar(g, 1));
+  append(mesh, makeEar(g, -1));
+  computeTangents(mesh, mesh.uv0);
+
+  Material& material = skin_object.material;
+  material.name = "skin";
+  material.roughness = 0.35f;
+  material.specular_intensity = 0.18f;
+  material.base_color = head::paintSkinAlbedo(options.albedo_size);
+  material.kernel_size_map = head::paintKernelSizeMap(options.kernel_map_size);
+  return skin_object;
+}
+
+// Two eyeballs, their forward poles on +Z; UVs are the azimuthal-equidistant projection about
+// that pole, which the eye albedo is painted in.
+SceneObject makeEyes(const DefaultHeadOptions& options) {
+  SceneObject eyes;
+  eyes.role = MeshRole::kOpaque;
+  eyes.mesh.name = "eyes";
+  eyes.material.name = "eye";
+  eyes.material.roughness = 0.12f;
+  eyes.material.specular_intensity = 0.5f;  // wet cornea: a small, bright highlight
+  Mesh& mesh = eyes.mesh;
+  const int rings = std::max(6, options.grid / 4);
+  const int segments = std::max(8, options.grid * 2 / 5);
+  for (int side : {1, -1}) {
+    const head::Eye eye = head::eyeball(side);
+    const std::size_t first_index = mesh.indices.size();
+    addPolarGrid(mesh, rings, static_cast<std::size_t>(segments), fullStride,
+                 [&](float rho, std::size_t i, bool) {
+                   // rho = 1 is not the back pole but the last ring before it: the back is never
+                   // seen.
+                   const float polar = rho * kPi * (rings - 0.5f) / rings;
+                   const float around = 2.0f * kPi * static_cast<float>(i) / segments;
+                   const glm::vec3 n(std::sin(polar) * std::cos(around),
+                                     std::sin(polar) * std::sin(around), std::cos(polar));
+                   mesh.positions.push_back(eye.centre + eye.radius_m * n);
+                   mesh.normals.push_back(n);
+                   mesh.uv0.push_back(0.5f + 0.5f * (polar / kPi) *
+                                                 glm::vec2(std::cos(around), std::sin(around)));
+                   return static_cast<std::uint32_t>(mesh.positions.size() - 1);
+                 });
+    for (std::size_t k = first_index; k + 2 < mesh.indices.size(); k += 3) {
+      const glm::vec3& a = mesh.positions[mesh.indices[k]];
+      const glm::vec3& b = mesh.positions[mesh.indices[k + 1]];
+      const glm::vec3& c = mesh.positions[mesh.indices[k + 2]];
+      if (glm::dot(glm::cross(b - a, c - a), a + b + c - 3.0f * eye.centre) < 0.0f) {
+        std::swap(mesh.indices[k + 1], mesh.indices[k + 2]);
+      }
+    }
+  }
+  eyes.material.base_color = head::paintEyeAlbedo(std::clamp(options.albedo_size / 4, 16, 256));
+  return eyes;
 }
 
 // A fringe of alpha cards hanging from the hairline over the forehead, a few millimetres off
@@ -115,14 +340,14 @@ SceneObject makeHairFringe() {
     const auto base = static_cast<std::uint32_t>(mesh.positions.size());
     for (int r = 0; r <= kRows; ++r) {
       const float t = static_cast<float>(r) / kRows;
-      const float elevation = glm::radians(40.0f - 22.0f * t);  // hairline down to mid-forehead
+      const float elevation = glm::radians(47.0f - 19.0f * t);  // hairline down to mid-forehead
       const float lift = 0.004f + 0.004f * t;  // the tips stand further off the skin
       for (int side = 0; side < 2; ++side) {
         const float azimuth = centre + (side ? half_width : -half_width);
         const glm::vec3 d =
             glm::normalize(glm::vec3(std::sin(azimuth) * std::cos(elevation), std::sin(elevation),
                                      std::cos(azimuth) * std::cos(elevation)));
-        mesh.positions.push_back(d * (defaultHeadRadius(d) + lift));
+        mesh.positions.push_back(d * (head::skinRadius(d) + lift));
         mesh.normals.push_back(d);
         mesh.tangents.push_back({std::cos(azimuth), 0.0f, -std::sin(azimuth), 1.0f});
         mesh.uv0.push_back({static_cast<float>(side), t});
@@ -166,158 +391,39 @@ SceneObject makeHairFringe() {
 }  // namespace
 
 float defaultHeadRadius(const glm::vec3& d) {
-  const glm::vec3 q = d / kSkull;
-  float r = 1.0f / std::sqrt(glm::dot(q, q));
-  // Nose: a ridge down the middle of the face, widening towards the tip.
-  const float front = smoothstep(0.55f, 0.9f, d.z);
-  const float nose_profile = gaussian(d.y + 0.12f, 0.13f);
-  const float nose_width = 0.05f + 0.04f * smoothstep(0.1f, -0.25f, d.y);
-  r += 0.026f * front * nose_profile * gaussian(d.x, nose_width);
-  // Brow ridge and chin: small bulges that shape the face's shadows.
-  r += 0.006f * front * gaussian(d.y - 0.22f, 0.06f) * gaussian(d.x, 0.35f);
-  r += 0.008f * smoothstep(0.4f, 0.8f, d.z) * gaussian(d.y + 0.62f, 0.1f) * gaussian(d.x, 0.22f);
-  // Eye sockets: shallow dents beside the nose.
-  for (float side : {-1.0f, 1.0f}) {
-    r -= 0.007f * front * gaussian(d.y - 0.1f, 0.07f) * gaussian(d.x - side * 0.3f, 0.09f);
-  }
-  // Ears: thin lobes standing out of the sides.
-  r += 0.024f * earWeight(d);
-  return r;
+  return head::skinRadius(glm::normalize(d));
 }
 
-ChartRect defaultHeadChart(int face) {
-  // 3 columns x 2 rows; each chart a square of 0.3 inside a 1/3 cell, so every chart has a
-  // gutter of at least 0.0167 (17 texels at 1024) to its neighbours.
-  const int column = face % 3;
-  const int row = face / 3;
-  const float cell = 1.0f / 3.0f;
-  const float size = 0.3f;
-  const float margin = 0.5f * (cell - size);
-  return {{column * cell + margin, row * 0.5f + 0.5f * (0.5f - size)}, size};
+HeadLandmarks defaultHeadLandmarks() {
+  HeadLandmarks l;
+  auto onSkin = [](glm::vec3 towards) {
+    towards = glm::normalize(towards);
+    return towards * head::skinRadius(towards);
+  };
+  // The nose tip: the front-most skin point on the face's midline.
+  l.nose_tip = onSkin({0.0f, 0.0f, 1.0f});
+  for (int i = 0; i <= 200; ++i) {
+    const glm::vec3 p = onSkin(head::directionAt(0.0f, -0.6f + 0.6f * i / 200.0f));
+    if (p.z > l.nose_tip.z) l.nose_tip = p;
+  }
+  l.mouth_centre = onSkin({0.0f, -0.071f, 0.09f});
+  l.chin = onSkin({0.0f, -0.104f, 0.075f});
+  const head::Eye eye = head::eyeball(1);
+  l.right_eye_centre = eye.centre;
+  l.eyeball_radius_m = eye.radius_m;
+  l.right_ear_centre = head::earCentre(1);
+  l.ear_half_thickness_m = head::earHalfThicknessMax();
+  return l;
 }
 
 Scene makeDefaultHeadScene(const DefaultHeadOptions& options) {
   Scene scene;
   scene.name = "default-head";
-  SceneObject head;
-  head.role = MeshRole::kSkin;
-  Mesh& mesh = head.mesh;
-  mesh.name = "head";
-  const int n = std::max(options.grid, 2);
-  for (int face = 0; face < 6; ++face) {
-    const ChartRect chart = defaultHeadChart(face);
-    const auto base = static_cast<std::uint32_t>(mesh.positions.size());
-    for (int j = 0; j <= n; ++j) {
-      for (int i = 0; i <= n; ++i) {
-        const float s = static_cast<float>(i) / n;
-        const float t = static_cast<float>(j) / n;
-        const glm::vec3 d = faceDirection(face, s, t);
-        mesh.positions.push_back(surfacePoint(d));
-        mesh.normals.push_back(surfaceNormal(d));
-        mesh.uv0.push_back(chart.origin + chart.size * glm::vec2(s, t));
-      }
-    }
-    for (int j = 0; j < n; ++j) {
-      for (int i = 0; i < n; ++i) {
-        const std::uint32_t a = base + static_cast<std::uint32_t>(j * (n + 1) + i);
-        const std::uint32_t b = a + 1;
-        const std::uint32_t c = a + static_cast<std::uint32_t>(n + 1);
-        const std::uint32_t e = c + 1;
-        mesh.indices.insert(mesh.indices.end(), {a, b, e, a, e, c});
-      }
-    }
-  }
-  // Wind every triangle counter-clockwise seen from outside, whatever the face's orientation.
-  for (std::size_t k = 0; k + 2 < mesh.indices.size(); k += 3) {
-    const glm::vec3& p0 = mesh.positions[mesh.indices[k]];
-    const glm::vec3& p1 = mesh.positions[mesh.indices[k + 1]];
-    const glm::vec3& p2 = mesh.positions[mesh.indices[k + 2]];
-    if (glm::dot(glm::cross(p1 - p0, p2 - p0), p0 + p1 + p2) < 0.0f) {
-      std::swap(mesh.indices[k + 1], mesh.indices[k + 2]);
-    }
-  }
-  // Tangents: dP/ds of each chart (the u direction), orthogonalised against the normal.
-  mesh.tangents.resize(mesh.positions.size());
-  for (int face = 0; face < 6; ++face) {
-    for (int j = 0; j <= n; ++j) {
-      for (int i = 0; i <= n; ++i) {
-        const std::size_t k = static_cast<std::size_t>(face) * (n + 1) * (n + 1) + j * (n + 1) + i;
-        const float s = static_cast<float>(i) / n;
-        const float t = static_cast<float>(j) / n;
-        const float h = 1e-3f;
-        const glm::vec3 dpds = surfacePoint(faceDirection(face, s + h, t)) -
-                               surfacePoint(faceDirection(face, s - h, t));
-        const glm::vec3 dpdt = surfacePoint(faceDirection(face, s, t + h)) -
-                               surfacePoint(faceDirection(face, s, t - h));
-        const glm::vec3 nrm = mesh.normals[k];
-        const glm::vec3 tangent = glm::normalize(dpds - nrm * glm::dot(nrm, dpds));
-        const float handedness = glm::dot(glm::cross(nrm, tangent), dpdt) < 0.0f ? -1.0f : 1.0f;
-        mesh.tangents[k] = glm::vec4(tangent, handedness);
-      }
-    }
-  }
-
-  // Albedo: a warm skin tone, redder on lips and cheeks, slightly darker brows, with a faint
-  // pore-scale variation so the blur has detail to soften. Stored sRGB-encoded, as files are.
-  Material& material = head.material;
-  material.name = "skin";
-  material.roughness = 0.35f;
-  material.specular_intensity = 0.18f;
-  Image albedo;
-  albedo.width = albedo.height = options.albedo_size;
-  albedo.channels = 4;
-  albedo.pixels.resize(static_cast<std::size_t>(albedo.width) * albedo.height * 4);
-  Image kernel;
-  kernel.width = kernel.height = options.kernel_map_size;
-  kernel.channels = 1;
-  kernel.pixels.assign(static_cast<std::size_t>(kernel.width) * kernel.height, 128);
-  for (int y = 0; y < albedo.height; ++y) {
-    for (int x = 0; x < albedo.width; ++x) {
-      const glm::vec2 uv((x + 0.5f) / albedo.width, (y + 0.5f) / albedo.height);
-      glm::vec3 linear(0.60f, 0.38f, 0.30f);
-      int face = 0;
-      float s = 0, t = 0;
-      atlasToFace(uv, &face, &s, &t);
-      {
-        const glm::vec3 d = faceDirection(face, s, t);
-        const float front = smoothstep(0.6f, 0.9f, d.z);
-        const float lips = front * gaussian(d.y + 0.42f, 0.05f) * gaussian(d.x, 0.16f);
-        const float cheeks = front * gaussian(d.y + 0.18f, 0.12f) *
-                             (gaussian(d.x - 0.38f, 0.12f) + gaussian(d.x + 0.38f, 0.12f));
-        const float brows = front * gaussian(d.y - 0.27f, 0.03f) *
-                            (gaussian(d.x - 0.3f, 0.1f) + gaussian(d.x + 0.3f, 0.1f));
-        const float hairline = smoothstep(0.55f, 0.75f, d.y);
-        const float pores = 0.04f * std::sin(uv.x * 900.0f) * std::sin(uv.y * 937.0f);
-        linear = glm::mix(linear, glm::vec3(0.55f, 0.18f, 0.16f), std::min(lips * 1.2f, 1.0f));
-        linear = glm::mix(linear, glm::vec3(0.62f, 0.30f, 0.26f), 0.5f * cheeks);
-        linear = glm::mix(linear, glm::vec3(0.12f, 0.07f, 0.05f), 0.8f * brows);
-        linear = glm::mix(linear, glm::vec3(0.10f, 0.06f, 0.04f), 0.85f * hairline);
-        linear *= 1.0f + pores;
-      }
-      std::uint8_t* p = &albedo.pixels[(static_cast<std::size_t>(y) * albedo.width + x) * 4];
-      p[0] = toByte(srgbEncode(linear.r));
-      p[1] = toByte(srgbEncode(linear.g));
-      p[2] = toByte(srgbEncode(linear.b));
-      p[3] = 255;
-    }
-  }
-  for (int y = 0; y < kernel.height; ++y) {
-    for (int x = 0; x < kernel.width; ++x) {
-      const glm::vec2 uv((x + 0.5f) / kernel.width, (y + 0.5f) / kernel.height);
-      int face = 0;
-      float s = 0, t = 0;
-      atlasToFace(uv, &face, &s, &t);
-      const float ear = earWeight(faceDirection(face, s, t));
-      kernel.pixels[static_cast<std::size_t>(y) * kernel.width + x] =
-          toByte((128.0f + 127.0f * ear) / 255.0f);
-    }
-  }
-  material.base_color = std::move(albedo);
-  material.kernel_size_map = std::move(kernel);
-  scene.objects.push_back(std::move(head));
-
+  scene.objects.push_back(makeSkin(options));
+  if (options.eyes) scene.objects.push_back(makeEyes(options));
   if (options.hair_fringe) scene.objects.push_back(makeHairFringe());
   scene.lights = defaultLightRig();
+  scene.ambient = defaultAmbientLight();
 
   scene.camera.position = {0.0f, 0.01f, 0.62f};
   scene.camera.target = {0.0f, 0.0f, 0.0f};
