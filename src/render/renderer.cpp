@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "config/board_config.hpp"
 #include "passes/cull_pass.hpp"
 #include "passes/final_pass.hpp"
 #include "passes/hair_shadow_pass.hpp"
@@ -60,7 +61,9 @@ Renderer::Renderer(const GlCapabilities& caps, const Scene& scene, const RenderS
   never_culled_triangles_.resize(scene_.objects.size());
   for (std::size_t o = 0; o < scene_.objects.size(); ++o) {
     const SceneObject& object = scene_.objects[o];
-    if (object.role != MeshRole::kSkin || !object.material.kernel_size_map) continue;
+    if (!settings_.cull || object.role != MeshRole::kSkin || !object.material.kernel_size_map) {
+      continue;  // only the cull mask and its texel-fraction estimate use them
+    }
     thin_vertices_[o] = thinVertices(object.mesh, &*object.material.kernel_size_map);
     const std::vector<std::uint32_t> thin = thinTriangles(object.mesh, thin_vertices_[o]);
     if (!thin.empty()) never_culled_triangles_[o].upload(thin);
@@ -84,13 +87,12 @@ void Renderer::allocateFinalTarget() {
   // (tests, a preset change) is fitted here, the same way.
   int samples = fitMsaaSamples(settings_.msaa_samples, caps_.rgba8_sample_counts);
   if (samples != settings_.msaa_samples) {
-    std::string counts;
-    for (int c : caps_.rgba8_sample_counts)
-      counts += (counts.empty() ? "" : ", ") + std::to_string(c);
+    GpuLimits limits;
+    limits.max_samples = caps_.max_samples;
+    limits.color_sample_counts = caps_.rgba8_sample_counts;
     warnings_.push_back("final image: " + std::to_string(settings_.msaa_samples) +
-                        " samples asked for, RGBA8 renderbuffers here take " +
-                        (counts.empty() ? std::string("none") : counts) + " (GL_MAX_SAMPLES " +
-                        std::to_string(caps_.max_samples) + "): using " + std::to_string(samples));
+                        " samples asked for, " + sampleCountsText(limits) + ": using " +
+                        std::to_string(samples));
   }
   if (samples > 1) {
     std::string error;

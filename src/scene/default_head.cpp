@@ -7,6 +7,7 @@
 
 #include "base/tone_map.hpp"
 #include "scene/head/head_atlas.hpp"
+#include "scene/head/head_math.hpp"
 #include "scene/head/head_shape.hpp"
 #include "scene/head/head_textures.hpp"
 #include "scene/mesh_tools.hpp"
@@ -18,20 +19,13 @@ using head::kBandBottom;
 using head::kBandTop;
 using head::kFaceHalfAzimuth;
 using head::kPi;
+using head::smoothstep;
+using head::toByte;
 
 // The band's grid is densest at the middle of the face (between the nose tip and the mouth),
 // where it is 0.45 of the uniform spacing.
 constexpr float kFaceCentreElevation = -0.35f;
 constexpr float kFaceWarp = 0.55f;
-
-float smoothstep(float e0, float e1, float x) {
-  const float t = std::clamp((x - e0) / (e1 - e0), 0.0f, 1.0f);
-  return t * t * (3.0f - 2.0f * t);
-}
-
-std::uint8_t toByte(float v) {
-  return static_cast<std::uint8_t>(std::clamp(v, 0.0f, 1.0f) * 255.0f + 0.5f);
-}
 
 // Evenly spaced values from a to b, both ends exact (so shared chart borders get bit-identical
 // parameters, hence bit-identical positions and normals: the mesh is closed).

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "scene/head/head_math.hpp"
+
 namespace skin::head {
 namespace {
 
@@ -40,15 +42,8 @@ constexpr float kEarFlareRad = 0.38f;  // ~22 degrees: the back edge stands ~12 
 constexpr float kEarLeanBack = 0.25f;  // slope of the flap's long axis, back per up
 constexpr float kEarCupping = 0.005f;  // the rim stands this much further out than the middle
 
-float gaussian(float x, float sigma) {
-  return std::exp(-0.5f * x * x / (sigma * sigma));
-}
 float bump(float u, float v, float cu, float cv, float su, float sv) {
   return gaussian(u - cu, su) * gaussian(v - cv, sv);
-}
-float smoothstep(float e0, float e1, float x) {
-  const float t = std::clamp((x - e0) / (e1 - e0), 0.0f, 1.0f);
-  return t * t * (3.0f - 2.0f * t);
 }
 // Polynomial smooth maximum (Quilez): equals max(a, b) where they differ by more than k.
 float smoothMax(float a, float b, float k) {
@@ -141,7 +136,7 @@ struct EarFrame {
   glm::vec3 back;
   glm::vec3 out;
 };
-EarFrame earFrame(int side) {
+EarFrame makeEarFrame(int side) {
   const float s = side > 0 ? 1.0f : -1.0f;
   EarFrame frame;
   frame.up = glm::normalize(glm::vec3(0.0f, 1.0f, -kEarLeanBack));
@@ -154,6 +149,14 @@ EarFrame earFrame(int side) {
   const glm::vec3 root_direction = glm::normalize(glm::vec3(s, -0.05f, -0.06f));
   frame.root = root_direction * (baseRadius(root_direction) - 0.002f);
   return frame;
+}
+
+// The frames are constants of the shape (the root sits on baseRadius): built once, not for
+// every flap vertex and ear texel.
+const EarFrame& earFrame(int side) {
+  static const EarFrame kRight = makeEarFrame(1);
+  static const EarFrame kLeft = makeEarFrame(-1);
+  return side > 0 ? kRight : kLeft;
 }
 
 }  // namespace
@@ -232,7 +235,7 @@ float eyeRingParameter(const FaceCoordinates& f) {
 }
 
 glm::vec3 earPoint(int side, float rho, float alpha_rad, int face) {
-  const EarFrame frame = earFrame(side);
+  const EarFrame& frame = earFrame(side);
   rho = std::clamp(rho, 0.0f, 1.0f);
   const float ca = std::cos(alpha_rad);
   const float sa = std::sin(alpha_rad);

@@ -10,21 +10,11 @@
 
 #include "base/tone_map.hpp"
 #include "scene/head/head_atlas.hpp"
+#include "scene/head/head_math.hpp"
 #include "scene/head/head_shape.hpp"
 
 namespace skin::head {
 namespace {
-
-float gaussian(float x, float sigma) {
-  return std::exp(-0.5f * x * x / (sigma * sigma));
-}
-float smoothstep(float e0, float e1, float x) {
-  const float t = std::clamp((x - e0) / (e1 - e0), 0.0f, 1.0f);
-  return t * t * (3.0f - 2.0f * t);
-}
-std::uint8_t toByte(float v) {
-  return static_cast<std::uint8_t>(std::clamp(v, 0.0f, 1.0f) * 255.0f + 0.5f);
-}
 
 // Value noise in [-1, 1] over a hashed integer lattice, quintic-interpolated: smooth, with no
 // period a viewer could see (a sum of sines shows as a regular check).
