@@ -5,13 +5,17 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <vector>
 
 #include "passes/preintegrated_lut.hpp"
+#include "scene/skin_profile.hpp"
 
 namespace skin {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+constexpr PreintegratedProfile kLine = PreintegratedProfile::kLineIntegrated;
+constexpr PreintegratedProfile kRadial = PreintegratedProfile::kRadial;
 
 const PreintegratedLut& lut() {
   static const PreintegratedLut table = buildPreintegratedLut();
@@ -19,21 +23,25 @@ const PreintegratedLut& lut() {
 }
 
 TEST(PreintegratedLut, HasTheRequestedShapeAndRowMapping) {
-  EXPECT_EQ(lut().width, 128);
+  EXPECT_EQ(lut().width, 256);
   EXPECT_EQ(lut().height, 64);
-  EXPECT_EQ(lut().rgba.size(), 128u * 64u * 4u);
+  EXPECT_EQ(lut().rgba.size(), 256u * 64u * 4u);
   EXPECT_DOUBLE_EQ(lut().curvatureAt(0), 1.0 / 100.0);  // flattest row: r = 100 mm
   EXPECT_DOUBLE_EQ(lut().curvatureAt(63), 1.0);         // most curved row: r = 1 mm
-  EXPECT_NEAR(lut().nDotLAt(0), -1.0 + 1.0 / 128.0, 1e-12);
-  EXPECT_NEAR(lut().nDotLAt(127), 1.0 - 1.0 / 128.0, 1e-12);
+  EXPECT_NEAR(lut().nDotLAt(0), -1.0 + 1.0 / 256.0, 1e-12);
+  EXPECT_NEAR(lut().nDotLAt(255), 1.0 - 1.0 / 256.0, 1e-12);
 }
 
 TEST(PreintegratedLut, FlatSkinGivesBackLambert) {
-  // r → ∞: the profile is a delta on the scale of the ring, D(θ) = max(cos θ, 0).
-  for (int deg = 0; deg <= 180; deg += 5) {
-    const double c = std::cos(deg * kPi / 180.0);
-    const glm::dvec3 d = preintegratedDiffuse(c, 1e5);
-    for (int ch = 0; ch < 3; ++ch) EXPECT_NEAR(d[ch], std::max(c, 0.0), 2e-4) << deg << " " << ch;
+  // r → ∞: either kernel is a delta on the scale of the ring, D(θ) = max(cos θ, 0).
+  for (PreintegratedProfile profile : {kLine, kRadial}) {
+    for (int deg = 0; deg <= 180; deg += 5) {
+      const double c = std::cos(deg * kPi / 180.0);
+      const glm::dvec3 d = preintegratedDiffuse(c, 1e5, 256, profile);
+      for (int ch = 0; ch < 3; ++ch) {
+        EXPECT_NEAR(d[ch], std::max(c, 0.0), 2e-4) << deg << " " << ch << " " << int(profile);
+      }
+    }
   }
   // The table's flattest row (r = 100 mm) is within 2% of Lambert everywhere.
   for (int x = 0; x < lut().width; ++x) {
@@ -49,6 +57,70 @@ TEST(PreintegratedLut, EveryChannelIsAFractionOfTheLight) {
     ASSERT_TRUE(std::isfinite(v));
     ASSERT_GE(v, 0.0f);
     ASSERT_LE(v, 1.0f);
+  }
+}
+
+TEST(PreintegratedLut, TerminatorWrapOfBothKernels) {
+  // N·L = 0 on a 10 mm ring. An independent midpoint sum over the whole circle (2·10⁵ points,
+  // Python, no truncation) gives red 0.03561 line-integrated and 0.009793 radial; green 0.00825
+  // and 0.00519; blue 0.00530 and 0.00412. The radial kernel under-weights the wide red lobes.
+  const glm::dvec3 line = preintegratedDiffuse(0.0, 10.0, 256, kLine);
+  const glm::dvec3 radial = preintegratedDiffuse(0.0, 10.0, 256, kRadial);
+  EXPECT_NEAR(line.r, 0.03561, 2e-4);
+  EXPECT_NEAR(radial.r, 0.009793, 1e-4);
+  EXPECT_NEAR(line.g, 0.00825, 1e-4);
+  EXPECT_NEAR(radial.g, 0.00519, 1e-4);
+  EXPECT_NEAR(line.b, 0.00530, 1e-4);
+  EXPECT_NEAR(radial.b, 0.00412, 1e-4);
+}
+
+// D of the full 2-D profile R over a cylinder of radius r, brute force: the surface unrolled,
+// a point at arc length s around and z along, its distance to the receiver (s = 0, z = 0) the
+// chord in the cross-section combined with z, lit by max(cos(θ + s/r), 0). Midpoint sums on an
+// h = 0.025 mm grid (under a third of the narrowest σ, 0.08 mm), z out to ±6 of the widest σ.
+std::vector<glm::dvec3> cylinderDiffuse(double radius_mm, const std::vector<double>& n_dot_ls) {
+  const double h_mm = 0.025;
+  const double z_max_mm = 6.0 * std::sqrt(7.41);
+  const int s_steps = static_cast<int>(std::ceil(2.0 * kPi * radius_mm / h_mm));
+  const double hs_mm = 2.0 * kPi * radius_mm / s_steps;
+  const int z_steps = static_cast<int>(std::ceil(2.0 * z_max_mm / h_mm));
+  const double hz_mm = 2.0 * z_max_mm / z_steps;
+  std::vector<glm::dvec3> lit(n_dot_ls.size(), glm::dvec3(0.0));
+  glm::dvec3 total(0.0);
+  for (int i = 0; i < s_steps; ++i) {
+    const double angle = -kPi + (i + 0.5) * hs_mm / radius_mm;
+    const double chord_mm = 2.0 * radius_mm * std::sin(0.5 * angle);
+    glm::dvec3 column(0.0);  // ∫ R dz at this s
+    for (int j = 0; j < z_steps; ++j) {
+      const double z_mm = -z_max_mm + (j + 0.5) * hz_mm;
+      column += skinProfile(std::sqrt(chord_mm * chord_mm + z_mm * z_mm));
+    }
+    total += column;
+    for (std::size_t k = 0; k < n_dot_ls.size(); ++k) {
+      lit[k] += column * std::max(std::cos(std::acos(n_dot_ls[k]) + angle), 0.0);
+    }
+  }
+  for (glm::dvec3& d : lit) d /= total;
+  return lit;
+}
+
+TEST(PreintegratedLut, LineIntegratedIsTheProfileOverACylinder) {
+  // The reason for the line-integrated kernel: on a cylinder it is the 2-D profile R, not an
+  // approximation of it (within 4e-5 when this was written: the 6σ cutoff and the kink of
+  // max(cos, 0)). The radial kernel misses red at the terminator by 0.026 (r = 10 mm) and
+  // 0.051 (r = 5 mm).
+  const std::vector<double> n_dot_ls = {-0.3, -0.1, 0.0, 0.2, 0.6, 1.0};
+  for (double radius_mm : {10.0, 5.0}) {
+    const std::vector<glm::dvec3> brute = cylinderDiffuse(radius_mm, n_dot_ls);
+    for (std::size_t k = 0; k < n_dot_ls.size(); ++k) {
+      const glm::dvec3 line = preintegratedDiffuse(n_dot_ls[k], radius_mm, 256, kLine);
+      for (int ch = 0; ch < 3; ++ch) {
+        EXPECT_NEAR(line[ch], brute[k][ch], 1e-4)
+            << "r = " << radius_mm << " mm, N.L = " << n_dot_ls[k] << ", channel " << ch;
+      }
+    }
+    const double radial_red = preintegratedDiffuse(0.0, radius_mm, 256, kRadial).r;
+    EXPECT_GT(brute[2].r - radial_red, 0.015) << "r = " << radius_mm << " mm";
   }
 }
 
@@ -72,26 +144,37 @@ TEST(PreintegratedLut, RedScattersWiderThanBlue) {
     EXPECT_GT(d.r, d.g) << "r = " << r_mm << " mm";
   }
   // On a 2 mm ring (a nostril's rim) red brings more than twice blue's light to the
-  // terminator (0.047 against 0.021 when this was written).
-  const glm::dvec3 rim = preintegratedDiffuse(0.0, 2.0);
-  EXPECT_GT(rim.r, 2.0 * rim.b);
+  // terminator: 0.155 against 0.027 line-integrated, 0.047 against 0.021 radial when this was
+  // written.
+  for (PreintegratedProfile profile : {kLine, kRadial}) {
+    const glm::dvec3 rim = preintegratedDiffuse(0.0, 2.0, 256, profile);
+    EXPECT_GT(rim.r, 2.0 * rim.b) << int(profile);
+  }
 }
 
 TEST(PreintegratedLut, CurvedSkinLightsPastTheTerminator) {
   // Behind the terminator (N·L = −0.2) a 1 mm ring (an ear's rim) still gets red light
-  // (0.039 when this was written); flat skin gets none.
-  EXPECT_GT(preintegratedDiffuse(-0.2, 1.0).r, 0.02);
-  EXPECT_LT(preintegratedDiffuse(-0.2, 1e5).r, 1e-6);
-  // Wrap grows with curvature.
-  EXPECT_GT(preintegratedDiffuse(0.0, 2.0).r, preintegratedDiffuse(0.0, 20.0).r);
+  // (0.168 line-integrated, 0.039 radial when this was written); flat skin gets none.
+  for (PreintegratedProfile profile : {kLine, kRadial}) {
+    EXPECT_GT(preintegratedDiffuse(-0.2, 1.0, 256, profile).r, 0.02) << int(profile);
+    EXPECT_LT(preintegratedDiffuse(-0.2, 1e5, 256, profile).r, 1e-6) << int(profile);
+    // Wrap grows with curvature.
+    EXPECT_GT(preintegratedDiffuse(0.0, 2.0, 256, profile).r,
+              preintegratedDiffuse(0.0, 20.0, 256, profile).r)
+        << int(profile);
+  }
 }
 
 TEST(PreintegratedLut, IntegrationHasConverged) {
-  // Four times the points changes no texel by more than a thousandth.
-  for (double r : {1.0, 3.0, 10.0, 100.0}) {
-    for (double nl : {-0.5, -0.1, 0.0, 0.3, 1.0}) {
-      const glm::dvec3 a = preintegratedDiffuse(nl, r, 256), b = preintegratedDiffuse(nl, r, 1024);
-      for (int ch = 0; ch < 3; ++ch) EXPECT_NEAR(a[ch], b[ch], 1e-3) << r << " " << nl;
+  // Eight times the default points changes no texel by more than a thousandth.
+  for (PreintegratedProfile profile : {kLine, kRadial}) {
+    for (double r : {1.0, 3.0, 10.0, 100.0}) {
+      for (double nl : {-0.5, -0.1, 0.0, 0.3, 1.0}) {
+        const glm::dvec3 a =
+            preintegratedDiffuse(nl, r, PreintegratedLutOptions{}.steps_per_gaussian, profile);
+        const glm::dvec3 b = preintegratedDiffuse(nl, r, 1024, profile);
+        for (int ch = 0; ch < 3; ++ch) EXPECT_NEAR(a[ch], b[ch], 1e-3) << r << " " << nl;
+      }
     }
   }
 }

@@ -12,6 +12,11 @@ namespace skin {
 // (N.L, curvature), no light map. All three share the final pass and its specular.
 enum class Technique { kTextureSpace, kPlain, kPreintegrated };
 enum class LightMapFormatPreference { kAuto, kRgba16f, kRgba8 };
+// Which kernel the pre-integrated LUT integrates around its ring. kLineIntegrated: the profile
+// integrated along the axis the ring does not curve in, Σ w_i·exp(−x²/2v_i)/√(2πv_i), the
+// kernel across a locally cylindrical surface. kRadial: the 2-D profile R(d) itself on the
+// 1-D ring (the first LUT; it under-weights the wide red lobes), kept for the bench.
+enum class PreintegratedProfile { kLineIntegrated, kRadial };
 
 const char* techniqueName(Technique t);
 bool parseTechnique(const std::string& text, Technique* out);
@@ -52,6 +57,11 @@ struct RenderSettings {
   // the eyes' rims are the only geometric edges in the image, the skin's interior is shaded
   // once per pixel either way. Boards choose it (msaa_samples); --msaa overrides.
   int msaa_samples = 1;
+  // The pre-integrated technique's LUT kernel (see PreintegratedProfile).
+  PreintegratedProfile preintegrated_profile = PreintegratedProfile::kLineIntegrated;
+  // Measurement only (bench, --diffuse-only): the final pass draws albedo × diffuse and no
+  // specular, so the diffuse model can be compared alone.
+  bool diffuse_only = false;
 };
 
 // The sample counts a board file or --msaa may ask for.

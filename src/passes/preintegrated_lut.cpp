@@ -15,9 +15,17 @@ constexpr double kPi = 3.14159265358979323846;
 // Beyond 6σ a Gaussian is below e^−18 of its peak: nothing an 8- or 16-bit texel can hold.
 constexpr double kCutoffSigmas = 6.0;
 
+// One Gaussian of the ring's kernel K at chord distance c (see the header).
+double ringKernel(PreintegratedProfile profile, double variance_mm2, double chord_mm) {
+  if (profile == PreintegratedProfile::kRadial) return gaussian2d(variance_mm2, chord_mm);
+  return std::exp(-chord_mm * chord_mm / (2.0 * variance_mm2)) /
+         std::sqrt(2.0 * kPi * variance_mm2);
+}
+
 }  // namespace
 
-glm::dvec3 preintegratedDiffuse(double n_dot_l, double radius_mm, int steps_per_gaussian) {
+glm::dvec3 preintegratedDiffuse(double n_dot_l, double radius_mm, int steps_per_gaussian,
+                                PreintegratedProfile profile) {
   const double theta = std::acos(std::clamp(n_dot_l, -1.0, 1.0));
   const int n = std::max(2, steps_per_gaussian + (steps_per_gaussian & 1));  // Simpson: even
   glm::dvec3 lit(0.0);
@@ -33,10 +41,10 @@ glm::dvec3 preintegratedDiffuse(double n_dot_l, double radius_mm, int steps_per_
     for (int k = 0; k <= n; ++k) {
       const double x = -x_max + k * h;
       const double chord_mm = 2.0 * radius_mm * std::sin(0.5 * x);
-      const double profile = gaussian2d(g.variance_mm2, chord_mm);
+      const double kernel = ringKernel(profile, g.variance_mm2, chord_mm);
       const double simpson = (k == 0 || k == n) ? 1.0 : (k % 2 ? 4.0 : 2.0);
-      lit_sum += simpson * std::max(std::cos(theta + x), 0.0) * profile;
-      total_sum += simpson * profile;
+      lit_sum += simpson * std::max(std::cos(theta + x), 0.0) * kernel;
+      total_sum += simpson * kernel;
     }
     lit += g.weight * (lit_sum * h / 3.0);
     total += g.weight * (total_sum * h / 3.0);
@@ -73,8 +81,8 @@ PreintegratedLut buildPreintegratedLut(const PreintegratedLutOptions& options) {
   for (int y = 0; y < lut.height; ++y) {
     const double radius_mm = 1.0 / lut.curvatureAt(y);
     for (int x = 0; x < lut.width; ++x) {
-      const glm::dvec3 d =
-          preintegratedDiffuse(lut.nDotLAt(x), radius_mm, options.steps_per_gaussian);
+      const glm::dvec3 d = preintegratedDiffuse(lut.nDotLAt(x), radius_mm,
+                                                options.steps_per_gaussian, options.profile);
       float* texel = &lut.rgba[(static_cast<std::size_t>(y) * lut.width + x) * 4];
       texel[0] = static_cast<float>(d.r);
       texel[1] = static_cast<float>(d.g);
