@@ -1,8 +1,10 @@
 // The numbers behind the Poisson-disc blur: profile, taps, and the fit of passes to profile.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
 #include "passes/blur_kernel.hpp"
 
@@ -140,6 +142,163 @@ TEST(BlurFit, PassesAreRotatedCopiesOfOnePattern) {
     EXPECT_NEAR(glm::length(kernels[0].taps[i]), glm::length(kernels[1].taps[i]), 1e-5f);
   }
   EXPECT_GT(glm::distance(kernels[0].taps[1], kernels[1].taps[1]), 1e-3f);
+}
+
+// --- The blur across a straight shadow edge (issue 13: the bench's builtin:slab) -------------
+//
+// The closed form (reference/edge_response.hpp, restated here: this test links the render
+// layer only): E(x) = sum_i w_i Phi(x / sigma_i), convolved with the shadow PCF's box of width
+// b, (Phi(./s) * box_b)(x) = (s / b) [Psi((x + b/2) / s) - Psi((x - b/2) / s)], Psi(z) = z Phi(z)
+// + phi(z). Lit side x > 0.
+constexpr double kPcfBoxMm = 0.23;  // the slab's shadow ramp at the bench's shadow map
+
+double filteredEdgeModel(int channel, double x_mm) {
+  auto cdf = [](double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)); };
+  auto psi = [&](double z) { return z * cdf(z) + std::exp(-0.5 * z * z) / std::sqrt(2.0 * M_PI); };
+  double e = 0.0;
+  for (const auto& g : skinProfileGaussians()) {
+    const double s = std::sqrt(g.variance_mm2), b = kPcfBoxMm;
+    e += g.weight[channel] * (s / b) * (psi((x_mm + b / 2) / s) - psi((x_mm - b / 2) / s));
+  }
+  return e;
+}
+
+struct SimulatedEdge {
+  glm::dvec3 width_mm{0.0};  // 10-90% of the simulated light map
+  glm::dvec3 model_width_mm{0.0};
+  glm::dvec3 max_deviation_percent{0.0};  // outside +-0.25 mm of the fitted edge
+};
+
+// The combined light map across the slab's edge at texel centres `texel_mm` apart (the edge on
+// a texel boundary, as at the bench's 1024 map), the irradiance a box ramp; the edge position
+// fitted by least squares (the blur's taps are not symmetric, so it may move a little), widths
+// from linear interpolation between texel centres, as the bench's fitEdge does.
+SimulatedEdge simulateEdge(const std::vector<BlurPassKernel>& kernels, double texel_mm) {
+  const int n = 2 * static_cast<int>(std::ceil(40.0 / texel_mm));
+  std::vector<double> x(n), stage0(n);
+  for (int j = 0; j < n; ++j) {
+    x[j] = (j + 0.5 - n / 2) * texel_mm;
+    stage0[j] = std::clamp(x[j] / kPcfBoxMm + 0.5, 0.0, 1.0);
+  }
+  const std::vector<glm::dvec3> light = blurLightMapRow(kernels, stage0, texel_mm);
+  auto cost = [&](double x0) {
+    double sum = 0.0;
+    for (int j = 0; j < n; ++j) {
+      for (int c = 0; c < 3; ++c) {
+        const double d = light[j][c] - filteredEdgeModel(c, x[j] - x0);
+        sum += d * d;
+      }
+    }
+    return sum;
+  };
+  double lo = -0.5 * texel_mm, hi = 0.5 * texel_mm;
+  for (int i = 0; i < 60; ++i) {
+    const double a = lo + (hi - lo) * 0.382, b = lo + (hi - lo) * 0.618;
+    if (cost(a) < cost(b)) {
+      hi = b;
+    } else {
+      lo = a;
+    }
+  }
+  const double x0 = 0.5 * (lo + hi);
+  SimulatedEdge out;
+  for (int c = 0; c < 3; ++c) {
+    auto crossing = [&](const std::vector<double>& xs, const std::vector<double>& v, double level) {
+      for (std::size_t j = 1; j < xs.size(); ++j) {
+        if (v[j - 1] < level && v[j] >= level)
+          return xs[j - 1] + (xs[j] - xs[j - 1]) * (level - v[j - 1]) / (v[j] - v[j - 1]);
+      }
+      return std::nan("");
+    };
+    std::vector<double> v(n);
+    for (int j = 0; j < n; ++j) v[j] = light[j][c];
+    out.width_mm[c] = crossing(x, v, 0.9) - crossing(x, v, 0.1);
+    static const glm::dvec3 model_width = [&] {
+      std::vector<double> fine_x;
+      glm::dvec3 w;
+      for (double xm = -20.0; xm <= 20.0; xm += 1e-3) fine_x.push_back(xm);
+      for (int m = 0; m < 3; ++m) {
+        std::vector<double> fine_model;
+        for (double xm : fine_x) fine_model.push_back(filteredEdgeModel(m, xm));
+        w[m] = crossing(fine_x, fine_model, 0.9) - crossing(fine_x, fine_model, 0.1);
+      }
+      return w;
+    }();
+    out.model_width_mm[c] = model_width[c];
+    for (int j = 0; j < n; ++j) {
+      if (std::abs(x[j] - x0) <= 0.25) continue;
+      out.max_deviation_percent[c] =
+          std::max(out.max_deviation_percent[c],
+                   100.0 * std::abs(light[j][c] - filteredEdgeModel(c, x[j] - x0)));
+    }
+  }
+  return out;
+}
+
+std::vector<BlurPassKernel> rotated(std::vector<BlurPassKernel> kernels, double angle_rad) {
+  const float c = static_cast<float>(std::cos(angle_rad)),
+              s = static_cast<float>(std::sin(angle_rad));
+  for (auto& k : kernels) {
+    for (auto& t : k.taps) t = {c * t.x - s * t.y, s * t.x + c * t.y};
+  }
+  return kernels;
+}
+
+TEST(BlurEdge, WithoutPassesTheWidthIsTheSampledRamps) {
+  // No passes: the light map is the PCF ramp itself, sampled at texel centres +-0.0585 mm,
+  // +-0.1755 mm about the edge; a known answer for the simulation's plumbing (fit, crossings).
+  const SimulatedEdge e = simulateEdge({}, 0.117);
+  // The texels about the edge hold 0.246 and 0.754, the next ones 0 and 1: the data crosses 0.1
+  // between 0 at -0.1755 mm and 0.246 at -0.0585 mm, and 0.9 symmetrically.
+  const double lower = 0.5 - 0.0585 / kPcfBoxMm;
+  const double x10 = -0.1755 + 0.117 * 0.1 / lower;
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(e.width_mm[c], -2.0 * x10, 1e-6) << c;
+}
+
+struct EdgeCase {
+  int passes, taps;
+  double max_red_deviation_percent;  // measured (this simulation) + margin, see below
+};
+
+TEST(BlurEdge, FittedStagesReproduceTheProfilesEdgeWidthAtTheLightMapsResolution) {
+  // The bench's presets' shapes at the 1024 light map's 0.117 mm texels. Measured with the
+  // sunflower taps (red max deviation outside +-0.25 mm): 2 x 8 6.45%, 2 x 12 4.22%, 3 x 12
+  // 1.46%, 4 x 12 1.10% (with the best-candidate Poisson taps: 13.3, 4.7, 3.7, 2.8%); bounds
+  // about 15% above.
+  for (const EdgeCase& k :
+       {EdgeCase{2, 8, 7.5}, EdgeCase{2, 12, 5.0}, EdgeCase{3, 12, 1.7}, EdgeCase{4, 12, 1.3}}) {
+    const SimulatedEdge e = simulateEdge(fitBlurKernels(k.passes, k.taps), 0.117);
+    std::printf(
+        "[edge] %d x %d: width r %.3f g %.3f (model %.3f %.3f), max deviation r %.2f%% "
+        "g %.2f%%\n",
+        k.passes, k.taps, e.width_mm.r, e.width_mm.g, e.model_width_mm.r, e.model_width_mm.g,
+        e.max_deviation_percent.r, e.max_deviation_percent.g);
+    for (int c = 0; c < 2; ++c) {
+      EXPECT_NEAR(e.width_mm[c], e.model_width_mm[c], 0.10 * e.model_width_mm[c])
+          << k.passes << " x " << k.taps << ", channel " << c;
+    }
+    EXPECT_LT(e.max_deviation_percent.r, k.max_red_deviation_percent)
+        << k.passes << " x " << k.taps;
+    EXPECT_LT(e.max_deviation_percent.g, 2.0) << k.passes << " x " << k.taps;
+  }
+}
+
+TEST(BlurEdge, ThreeAndFourPassEdgesHardlyDependOnTheEdgesDirection) {
+  // Every direction of edge, not only the slab's: the stages' projections must be near
+  // isotropic. Measured over 0-180 degrees in 5 degree steps: 3 x 12 red -6.8..+6.3%, green
+  // -1.9..+7.4%; 4 x 12 red -3.1..+6.0%, green -0.3..+7.2% (the best-candidate Poisson taps gave
+  // 3 x 12 red -10.6..+20.2%). Two passes are not: one wide pass of a dozen taps is a staircase
+  // across some edges (2 x 12 red -5..+38%), which no choice of weights removes.
+  for (int passes : {3, 4}) {
+    const auto kernels = fitBlurKernels(passes, 12);
+    for (int degrees = 0; degrees < 180; degrees += 15) {
+      const SimulatedEdge e = simulateEdge(rotated(kernels, degrees * M_PI / 180.0), 0.117);
+      for (int c = 0; c < 2; ++c) {
+        EXPECT_NEAR(e.width_mm[c], e.model_width_mm[c], 0.09 * e.model_width_mm[c])
+            << passes << " passes, " << degrees << " degrees, channel " << c;
+      }
+    }
+  }
 }
 
 }  // namespace

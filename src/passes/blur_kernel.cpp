@@ -38,6 +38,20 @@ std::vector<glm::vec2> poissonDiscTaps(int count, std::uint32_t seed) {
   return taps;
 }
 
+std::vector<glm::vec2> sunflowerDiscTaps(int count) {
+  std::vector<glm::vec2> taps{{0.0f, 0.0f}};
+  for (int k = 0; k < count; ++k) {
+    const float r = std::sqrt((static_cast<float>(k) + 0.5f) / static_cast<float>(count));
+    const float angle = 2.39996323f * static_cast<float>(k);
+    taps.push_back({r * std::cos(angle), r * std::sin(angle)});
+  }
+  const float farthest = count > 0 ? glm::length(taps.back()) : 0.0f;
+  if (farthest > 0.0f) {
+    for (auto& t : taps) t /= farthest;
+  }
+  return taps;
+}
+
 glm::dvec3 discreteVariance(const std::vector<glm::vec2>& taps,
                             const std::vector<glm::vec3>& weights, float radius_mm) {
   glm::dvec3 sum_w(0.0);
@@ -313,6 +327,35 @@ StageFit cachedStageFit(int passes) {
   return it->second;
 }
 
+// The pattern every pass rotates. A sunflower rather than the best-candidate Poisson disc: what
+// a viewer sees at a shadow edge is the stages' edge response, the taps' offsets projected on
+// the edge's normal, and with a dozen taps the best-candidate pattern's projection changes with
+// the edge's angle. Simulated over edge angles 0-180 degrees (blurLightMapRow, 0.117 mm texels),
+// red's 10-90% width against the profile's: 3 x 12 passes -11% to +20% with the best-candidate
+// pattern, -7% to +6% with the sunflower; 4 x 12 -11% to +12% and -3% to +6%.
+std::vector<glm::vec2> blurPassTaps(int disc_taps) {
+  return sunflowerDiscTaps(std::max(disc_taps, 1));
+}
+
+// One pass over a row of samples: out[i] = sum_t w_t in(i + offset_t), the offsets in samples,
+// `in` read with linear interpolation and clamped at the ends (the poisson_blur.frag lookup on
+// a light map that is constant across the row).
+void blurRowOnce(const std::vector<double>& in, const std::vector<double>& offsets,
+                 const std::vector<double>& weights, std::vector<double>* out) {
+  const int n = static_cast<int>(in.size());
+  out->assign(in.size(), 0.0);
+  for (std::size_t t = 0; t < offsets.size(); ++t) {
+    const double whole = std::floor(offsets[t]);
+    const double frac = offsets[t] - whole;
+    const int shift = static_cast<int>(whole);
+    const double w0 = weights[t] * (1.0 - frac), w1 = weights[t] * frac;
+    for (int i = 0; i < n; ++i) {
+      const int a = std::clamp(i + shift, 0, n - 1), b = std::clamp(i + shift + 1, 0, n - 1);
+      (*out)[i] += w0 * in[a] + w1 * in[b];
+    }
+  }
+}
+
 }  // namespace
 
 glm::dvec3 profileFitResidual(const std::vector<BlurPassKernel>& kernels) {
@@ -347,7 +390,7 @@ glm::dvec3 profileFitResidual(const std::vector<BlurPassKernel>& kernels) {
 std::vector<BlurPassKernel> fitBlurKernels(int passes, int disc_taps, float radius_scale) {
   std::vector<BlurPassKernel> kernels;
   if (passes <= 0) return kernels;
-  const std::vector<glm::vec2> base = poissonDiscTaps(std::max(disc_taps, 1), 0x5eed5u);
+  const std::vector<glm::vec2> base = blurPassTaps(disc_taps);
   const StageFit fit = cachedStageFit(passes);
   const double scale2 = static_cast<double>(radius_scale) * radius_scale;
   for (int p = 0; p < passes; ++p) {
@@ -377,6 +420,35 @@ std::vector<BlurPassKernel> fitBlurKernels(int passes, int disc_taps, float radi
     kernels.push_back(std::move(kernel));
   }
   return kernels;
+}
+
+std::vector<glm::dvec3> blurLightMapRow(const std::vector<BlurPassKernel>& kernels,
+                                        const std::vector<double>& stage0, double mm_per_texel) {
+  std::vector<glm::dvec3> sum(stage0.size(), glm::dvec3(1.0));
+  if (kernels.empty()) {
+    for (std::size_t i = 0; i < stage0.size(); ++i) sum[i] = glm::dvec3(stage0[i]);
+    return sum;
+  }
+  for (std::size_t i = 0; i < stage0.size(); ++i)
+    sum[i] = glm::dvec3(kernels.front().source_weight) * stage0[i];
+  std::vector<double> offsets, weights, next;
+  for (int c = 0; c < 3; ++c) {
+    std::vector<double> row = stage0;
+    for (const BlurPassKernel& k : kernels) {
+      offsets.clear();
+      weights.clear();
+      double total = 0.0;
+      for (const auto& w : k.weights) total += w[c];
+      for (std::size_t t = 0; t < k.taps.size(); ++t) {
+        offsets.push_back(static_cast<double>(k.taps[t].x) * k.radius_mm / mm_per_texel);
+        weights.push_back(k.weights[t][c] / total);
+      }
+      blurRowOnce(row, offsets, weights, &next);
+      row.swap(next);
+      for (std::size_t i = 0; i < row.size(); ++i) sum[i][c] += k.stage_weight[c] * row[i];
+    }
+  }
+  return sum;
 }
 
 }  // namespace skin

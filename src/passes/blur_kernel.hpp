@@ -15,6 +15,12 @@ namespace skin {
 // Poisson-disc pattern, deterministic for a seed, scaled so the farthest tap lies on the rim.
 std::vector<glm::vec2> poissonDiscTaps(int count, std::uint32_t seed);
 
+// `count` taps in the unit disc: tap 0 is the centre, tap k (1-based) at radius sqrt((k - 1/2) /
+// count) and k times the golden angle (Vogel's sunflower), scaled so the last lies on the rim.
+// Even in area and in angle, so its projection on a line is nearly the same for every line: the
+// blur's passes use it (see fitBlurKernels).
+std::vector<glm::vec2> sunflowerDiscTaps(int count);
+
 struct BlurPassKernel {
   float radius_mm = 0.0f;          // disc radius at kernel multiplier 1
   std::vector<glm::vec2> taps;     // unit disc, rotated per pass to break up structure
@@ -40,8 +46,10 @@ struct BlurPassKernel {
 // a geometric ladder from 0.0484 to 7.41 mm^2, the profile's own range (at five passes the
 // optimum is already exact to 0.05%; extra passes would only drift). Each pass
 // adds V_k - V_(k-1) with Gaussian tap weights solved so the discrete filter has exactly that
-// variance, on a disc of 2.5 sigma. The same blur serves all channels; the colour of skin's
-// scattering lives in the weights. `radius_scale` scales every distance of the profile.
+// variance, on a disc of 2.5 sigma; the taps are sunflowerDiscTaps(disc_taps), rotated by the
+// golden angle per pass (an edge's width then hardly depends on its direction). The same blur
+// serves all channels; the colour of skin's scattering lives in the weights. `radius_scale` scales
+// every distance of the profile.
 std::vector<BlurPassKernel> fitBlurKernels(int passes, int disc_taps, float radius_scale = 1.0f);
 
 // How well K passes, combined with their stage weights, approximate the profile: the largest
@@ -50,6 +58,16 @@ std::vector<BlurPassKernel> fitBlurKernels(int passes, int disc_taps, float radi
 // the light the profile scatters beyond its own delta: 0.767, 0.545, 0.351 for r, g, b. Uses
 // the kernels' discrete variances and weights, so a mis-set weight shows.
 glm::dvec3 profileFitResidual(const std::vector<BlurPassKernel>& kernels);
+
+// The blur across a straight edge that runs along the light map's v axis, computed on the CPU
+// as shaders_es/poisson_blur.frag computes it: `stage0` holds the unblurred light at the texel
+// centres of one row (u), `mm_per_texel` apart; the light map is constant along v, so each
+// pass's bilinear lookups at taps[i] * radius_mm reduce to linear interpolation along u at
+// taps[i].x * radius_mm, clamped at the row's ends. Per-channel tap weights are normalised;
+// the result is the stage sum (source_weight * stage 0 + sum of stage_weight * stage k) per
+// channel at the same texel centres: what the combined light map holds across a shadow edge.
+std::vector<glm::dvec3> blurLightMapRow(const std::vector<BlurPassKernel>& kernels,
+                                        const std::vector<double>& stage0, double mm_per_texel);
 
 // Per-axis variance (mm^2) of a discrete, normalised filter with these taps and weights.
 glm::dvec3 discreteVariance(const std::vector<glm::vec2>& taps,
