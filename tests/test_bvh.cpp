@@ -1,6 +1,8 @@
 // The reference renderer's BVH must answer exactly what testing every triangle answers.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <random>
 
 #include "reference/bvh.hpp"
@@ -97,6 +99,26 @@ TEST(Bvh, BackFaceCullingKeepsOnlyCounterClockwiseFronts) {
   EXPECT_NEAR(bvh.closestHit(from_front, true)->t, 1.0, 1e-15);
 }
 
+TEST(Bvh, OcclusionCanSkipOneTriangleAndBackFaces) {
+  // Two parallel triangles facing +z at z = 0 and z = 1; a ray from below going up sees both
+  // from behind, a ray from above going down sees both from the front.
+  const std::vector<BvhTriangle> triangles = {{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}},
+                                              {{0, 0, 1}, {1, 0, 1}, {0, 1, 1}}};
+  const TriangleBvh bvh(triangles);
+  const Ray up{{0.2, 0.2, -1.0}, {0, 0, 1}};
+  const Ray down{{0.2, 0.2, 2.0}, {0, 0, -1}};
+  EXPECT_TRUE(bvh.occluded(up));
+  EXPECT_FALSE(bvh.occluded(up, true));  // both are back faces along it
+  EXPECT_TRUE(bvh.occluded(down, true));
+  EXPECT_TRUE(bvh.occluded(down, true, 0));  // the other one still blocks
+  EXPECT_TRUE(bvh.occluded(down, true, 1));
+  Ray short_down = down;
+  short_down.t_max = 1.5;  // reaches z = 0.5: only triangle 1 lies on it
+  EXPECT_TRUE(bvh.occluded(short_down, true, 0));
+  EXPECT_FALSE(bvh.occluded(short_down, true, 1));
+  EXPECT_FALSE(bvh.occluded(short_down, false, 1));
+}
+
 TEST(Bvh, CoincidentTrianglesAndEmptyTreesAreHandled) {
   // Every centroid at one point: no split separates them, the tree must still be correct.
   std::vector<BvhTriangle> same(1000, BvhTriangle{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}});
@@ -119,6 +141,19 @@ TEST(Bvh, RaysAlongAxesWithZeroDirectionComponents) {
   EXPECT_TRUE(bvh.occluded({{0, 0, 2}, {0, 0, -1}}));
   EXPECT_FALSE(bvh.occluded({{0, 0, 2}, {1, 0, 0}}));
   EXPECT_FALSE(bvh.occluded({{-1, -1, 2}, {0, 0, 1}}));
+}
+
+TEST(Bvh, NegativeZeroDirectionsFromABoxFaceStillHit) {
+  // -0 components give -inf inverse directions; with the origin on a node's face the old slab
+  // test computed -inf for both bounds and missed (found tracing builtin:slab straight down).
+  const std::vector<BvhTriangle> triangles = {{{-1, -1, 0}, {1, -1, 0}, {0, 1, 0}},
+                                              {{-1, 1, 0}, {1, 1, 0}, {0, 1, 0.5}}};
+  const TriangleBvh bvh(triangles);
+  const glm::dvec3 down = -glm::dvec3(0.0, 0.0, 1.0);  // (-0, -0, -1)
+  ASSERT_TRUE(std::signbit(down.x));
+  EXPECT_TRUE(bvh.occluded({{0.0, -1.0, 0.01}, down}));  // origin on the box's y = -1 face
+  EXPECT_TRUE(bvh.occluded({{0.5, -1.0 + 1e-9, 0.01}, down}));
+  EXPECT_FALSE(bvh.occluded({{0.0, -1.0 - 1e-9, 0.01}, down}));
 }
 
 }  // namespace

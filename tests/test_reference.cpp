@@ -1,17 +1,23 @@
 // The CPU reference renderer: ray-cast shadows land where geometry says, the final pass's
-// specular and tone map are reproduced exactly, the camera matches the GPU's, and the cache
-// returns what was computed.
+// specular and tone map are reproduced exactly, the camera matches the GPU's, the kernel-size
+// map scales the profile as the GPU's blur does, and the cache returns what was computed under
+// a key that covers everything the image depends on.
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
+#include <memory>
 
 #include "reference/reference_renderer.hpp"
 #include "reference/reference_scene.hpp"
+#include "reference_shadow_scenes.hpp"
 #include "reference_test_scenes.hpp"
 #include "scene/default_head.hpp"
+#include "scene/skin_profile.hpp"
 
 namespace skin {
 namespace {
@@ -28,13 +34,13 @@ std::string tempCacheDir(const std::string& name) {
 }
 
 TEST(ReferenceScene, ShadowOfASmallOccluderMatchesItsProjectedFootprint) {
-  // A 10 mm square 20 mm above a plane, light at 45° towards +x: the shadow is the square
-  // moved 20 mm towards -x.
+  // A closed 10 x 10 x 2 mm box 20 mm above a plane, light at 45° towards +x: the shadow is the
+  // union of its bottom (moved 20 mm towards -x) and top (22 mm) faces' projections.
   Scene scene;
   SceneObject ground;
   ground.mesh = test::makePlaneMesh(0.1f, 10);
   SceneObject occluder;
-  occluder.mesh = test::makePlaneMesh(0.01f, 1, 0.02f);
+  occluder.mesh = test::makeBoxMesh({-0.005f, -0.005f, 0.02f}, {0.005f, 0.005f, 0.022f});
   occluder.role = MeshRole::kOpaque;
   scene.objects = {ground, occluder};
   DirectionalLight light;
@@ -47,12 +53,12 @@ TEST(ReferenceScene, ShadowOfASmallOccluderMatchesItsProjectedFootprint) {
   int shadowed = 0;
   for (double y = -0.012; y <= 0.012; y += 0.001) {
     for (double x = -0.035; x <= 0.01; x += 0.001) {
-      // Inside the footprint [-25, -15] x [-5, 5] mm, outside, or too near its edge to say.
-      const double dx = std::max(std::abs(x + 0.02) - 0.005, 0.0);
+      // Inside the footprint [-27, -15] x [-5, 5] mm, outside, or too near its edge to say.
+      const double dx = std::max(std::abs(x + 0.021) - 0.006, 0.0);
       const double dy = std::max(std::abs(y) - 0.005, 0.0);
-      const bool inside = std::abs(x + 0.02) < 0.005 && std::abs(y) < 0.005;
+      const bool inside = std::abs(x + 0.021) < 0.006 && std::abs(y) < 0.005;
       const double edge =
-          inside ? std::min(0.005 - std::abs(x + 0.02), 0.005 - std::abs(y)) : std::hypot(dx, dy);
+          inside ? std::min(0.006 - std::abs(x + 0.021), 0.005 - std::abs(y)) : std::hypot(dx, dy);
       if (edge < 2e-4) continue;
       const std::optional<SurfaceHit> hit =
           traced.trace({{x, y, 0.001}, {0.0, 0.0, -1.0}, 0.0, 1.0}, true);
@@ -371,7 +377,7 @@ TEST(ReferenceRenderer, SmallDefaultHeadIsFiniteAndRedDiffusesFurthest) {
   options.sample_spacing_mm = 1.0;
   options.use_cache = false;
   const ReferenceImage image = renderReference(scene, options);
-  options.delta_variance_mm2 = 10.0;  // every Gaussian a delta: no diffusion at all
+  options.scatter = false;  // the profile as a delta: no diffusion at all
   const ReferenceImage direct = renderReference(scene, options);
   EXPECT_EQ(direct.surface_samples, 0u);
   std::size_t covered = 0;
@@ -424,6 +430,114 @@ TEST(ReferenceRenderer, MinifiedCheckerboardAveragesInLinearSpaceLikeAMipmap) {
       EXPECT_NEAR(image.linear_rgb[3 * i], 0.5, 1e-9) << x << ", " << row;
     }
   }
+}
+
+// --- the kernel-size map ---------------------------------------------------------------------
+
+// The GPU's blur scales every radius by m = red * 255/128, so at m the profile's step response
+// is skinProfileStepResponse(x / m). A 1x1 map is one multiplier everywhere: 255 (m = 1.992,
+// the largest an 8-bit map holds; 2 itself is not representable) and 64 (m = 0.5).
+TEST(ReferenceRenderer, KernelSizeMapScalesTheProfileAsTheGpuBlurDoes) {
+  constexpr int kWidth = 120, kHeight = 2;
+  Scene scene = test::halfShadowedPlaneScene(kWidth, kHeight);
+  ReferenceOptions options;
+  options.width = kWidth;
+  options.height = kHeight;
+  options.sample_spacing_mm = 0.25;
+  options.use_cache = false;
+  options.diffuse_only = true;
+  const double lit = std::sqrt(0.5);  // N.L
+  std::uint64_t previous_key = referenceKey(scene, options);
+  for (const std::uint8_t red : {std::uint8_t{255}, std::uint8_t{64}}) {
+    scene.objects[0].material.kernel_size_map = Image{1, 1, 1, {red}};
+    const double m = red / 128.0;
+    const ReferenceImage image = renderReference(scene, options);
+    EXPECT_NE(image.key, previous_key);
+    previous_key = image.key;
+    int compared = 0;
+    for (int x = 0; x < kWidth; ++x) {
+      const double x_mm = test::halfShadowedPlaneXmm(x, kWidth);
+      // Within 0.3 m mm of the edge the narrowest Gaussian (3 sigma = 0.24 m mm) is gathered
+      // from 0.25 mm samples; beyond it every Gaussian sees the edge from one side only.
+      if (std::abs(x_mm) < 0.3 * m) continue;
+      const glm::dvec3 expected = lit * skinProfileStepResponse(x_mm / m);
+      for (int row = 0; row < kHeight; ++row) {
+        const std::size_t i = static_cast<std::size_t>(row) * kWidth + x;
+        for (int c = 0; c < 3; ++c) {
+          // 0.5% of the step: the 3-sigma cutoff renormalised (as the flat-plane diffusion
+          // test bounds it).
+          EXPECT_NEAR(image.linear_rgb[3 * i + c], expected[c], 0.005 * lit)
+              << "m " << m << ", x " << x_mm << " mm, channel " << c;
+        }
+      }
+      ++compared;
+    }
+    EXPECT_GT(compared, 100);
+  }
+}
+
+// The cache key covers every option that changes the image and the sources that compute it.
+TEST(ReferenceRenderer, TheCacheKeyCoversTheModesTheGpuMapAndTheKernelMap) {
+  const Scene scene = test::halfShadowedPlaneScene(16, 16);
+  const ReferenceOptions base;
+  const std::uint64_t key = referenceKey(scene, base);
+  ReferenceOptions o = base;
+  o.scatter = false;
+  EXPECT_NE(referenceKey(scene, o), key);
+  o = base;
+  o.diffuse_only = true;
+  EXPECT_NE(referenceKey(scene, o), key);
+  o = base;
+  o.cutoff_sigmas = 4.0;
+  EXPECT_NE(referenceKey(scene, o), key);
+  o = base;
+  o.delta_variance_mm2 = 0.02;
+  EXPECT_NE(referenceKey(scene, o), key);
+  o = base;
+  o.exposure = 1.5f;
+  EXPECT_NE(referenceKey(scene, o), key);
+  o = base;
+  o.background.g = 0.5f;
+  EXPECT_NE(referenceKey(scene, o), key);
+  // The GPU map: present, then each of its parts.
+  auto map = std::make_shared<ShadowVisibilityMap>();
+  map->light = 0;
+  map->size = 2;
+  map->depth = {0.5f, 0.5f, 0.5f, 0.5f};
+  o = base;
+  o.gpu_visibility = map;
+  const std::uint64_t with_map = referenceKey(scene, o);
+  EXPECT_NE(with_map, key);
+  const auto changed = [&](const std::function<void(ShadowVisibilityMap&)>& change) {
+    auto other = std::make_shared<ShadowVisibilityMap>(*map);
+    change(*other);
+    ReferenceOptions with = base;
+    with.gpu_visibility = other;
+    return referenceKey(scene, with);
+  };
+  EXPECT_EQ(changed([](ShadowVisibilityMap&) {}), with_map);
+  EXPECT_NE(changed([](ShadowVisibilityMap& m) { m.depth[3] = 0.25f; }), with_map);
+  EXPECT_NE(changed([](ShadowVisibilityMap& m) { m.world_to_shadow[3][0] = 0.1; }), with_map);
+  EXPECT_NE(changed([](ShadowVisibilityMap& m) {
+              m.hair_size = 1;
+              m.hair_opacity_rgb = {0.1f, 0.2f, 0.3f};
+            }),
+            with_map);
+  EXPECT_NE(changed([](ShadowVisibilityMap& m) { m.normal_offset_m = 1e-4; }), with_map);
+  // The kernel-size map, and its contents.
+  Scene mapped = scene;
+  mapped.objects[0].material.kernel_size_map = Image{1, 1, 1, {128}};
+  const std::uint64_t with_kernel = referenceKey(mapped, base);
+  EXPECT_NE(with_kernel, key);
+  mapped.objects[0].material.kernel_size_map->pixels[0] = 129;
+  EXPECT_NE(referenceKey(mapped, base), with_kernel);
+}
+
+TEST(ReferenceRenderer, TheSourceHashIsASha256) {
+  const std::string hash = referenceSourceHash();
+  ASSERT_EQ(hash.size(), 64u) << hash;
+  for (const char c : hash) EXPECT_TRUE(std::isxdigit(static_cast<unsigned char>(c))) << hash;
+  EXPECT_NE(hash, std::string(64, '0'));
 }
 
 // The timing the issue asks for: the default head at 800x480 on this machine's cores.

@@ -25,10 +25,15 @@ double halfArea(const glm::dvec3& lo, const glm::dvec3& hi) {
 bool hitsBox(const glm::dvec3& lo, const glm::dvec3& hi, const glm::dvec3& origin,
              const glm::dvec3& inv_dir, double t_min, double t_max) {
   for (int axis = 0; axis < 3; ++axis) {
+    if (std::isinf(inv_dir[axis])) {
+      // The ray runs parallel to this pair of faces (a direction of +0 or -0): it is inside
+      // the slab between them for every t, or never. Written out, not left to 0 · ±inf,
+      // which is NaN on a face and -inf for both bounds when the direction is -0.
+      if (origin[axis] < lo[axis] || origin[axis] > hi[axis]) return false;
+      continue;
+    }
     double t0 = (lo[axis] - origin[axis]) * inv_dir[axis];
     double t1 = (hi[axis] - origin[axis]) * inv_dir[axis];
-    if (std::isnan(t0)) t0 = -std::numeric_limits<double>::infinity();  // 0 * inf on a face
-    if (std::isnan(t1)) t1 = std::numeric_limits<double>::infinity();
     if (t0 > t1) std::swap(t0, t1);
     t_min = std::max(t_min, t0);
     t_max = std::min(t_max, t1);
@@ -179,7 +184,8 @@ std::uint32_t TriangleBvh::build(std::uint32_t begin, std::uint32_t end, int dep
 }
 
 template <bool kAnyHit>
-bool TriangleBvh::traverse(const Ray& ray, bool cull_back_faces, RayHit* hit) const {
+bool TriangleBvh::traverse(const Ray& ray, bool cull_back_faces, std::uint32_t skip_triangle,
+                           RayHit* hit) const {
   if (nodes_.empty()) return false;
   const glm::dvec3 inv_dir = 1.0 / ray.direction;
   Ray r = ray;
@@ -192,6 +198,7 @@ bool TriangleBvh::traverse(const Ray& ray, bool cull_back_faces, RayHit* hit) co
     if (!hitsBox(node.min, node.max, r.origin, inv_dir, r.t_min, r.t_max)) continue;
     if (node.count > 0) {
       for (std::uint32_t i = node.first; i < node.first + node.count; ++i) {
+        if (original_index_[i] == skip_triangle) continue;
         double t, u, v;
         if (!intersectTriangle(r, triangles_[i], cull_back_faces, &t, &u, &v)) continue;
         if (kAnyHit) return true;
@@ -217,13 +224,14 @@ bool TriangleBvh::traverse(const Ray& ray, bool cull_back_faces, RayHit* hit) co
 
 std::optional<RayHit> TriangleBvh::closestHit(const Ray& ray, bool cull_back_faces) const {
   RayHit hit;
-  if (!traverse<false>(ray, cull_back_faces, &hit)) return std::nullopt;
+  if (!traverse<false>(ray, cull_back_faces, kNoTriangle, &hit)) return std::nullopt;
   return hit;
 }
 
-bool TriangleBvh::occluded(const Ray& ray) const {
+bool TriangleBvh::occluded(const Ray& ray, bool cull_back_faces,
+                           std::uint32_t skip_triangle) const {
   RayHit unused;
-  return traverse<true>(ray, false, &unused);
+  return traverse<true>(ray, cull_back_faces, skip_triangle, &unused);
 }
 
 }  // namespace skin

@@ -39,10 +39,15 @@ class TriangleBvh {
   TriangleBvh() = default;
   explicit TriangleBvh(std::vector<BvhTriangle> triangles);
 
+  static constexpr std::uint32_t kNoTriangle = 0xffffffffu;
+
   // The nearest hit with t in (t_min, t_max).
   std::optional<RayHit> closestHit(const Ray& ray, bool cull_back_faces = false) const;
-  // Whether anything lies on the ray with t in (t_min, t_max); both faces count.
-  bool occluded(const Ray& ray) const;
+  // Whether anything lies on the ray with t in (t_min, t_max), leaving out triangle
+  // `skip_triangle` (an index in the list the hierarchy was built from) and, with
+  // `cull_back_faces`, triangles whose front faces away from the ray's origin.
+  bool occluded(const Ray& ray, bool cull_back_faces = false,
+                std::uint32_t skip_triangle = kNoTriangle) const;
 
   std::size_t triangleCount() const { return triangles_.size(); }
   std::size_t nodeCount() const { return nodes_.size(); }
@@ -54,7 +59,8 @@ class TriangleBvh {
     std::uint32_t count = 0;  // triangles in a leaf, 0 for an inner node
   };
   template <bool kAnyHit>
-  bool traverse(const Ray& ray, bool cull_back_faces, RayHit* hit) const;
+  bool traverse(const Ray& ray, bool cull_back_faces, std::uint32_t skip_triangle,
+                RayHit* hit) const;
   std::uint32_t build(std::uint32_t begin, std::uint32_t end, int depth,
                       std::vector<glm::dvec3>& centroids, std::vector<glm::dvec3>& lo,
                       std::vector<glm::dvec3>& hi);

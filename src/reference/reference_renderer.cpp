@@ -15,14 +15,19 @@
 #include "reference/reference_scene.hpp"
 #include "reference/reference_shading.hpp"
 #include "reference/surface_diffusion.hpp"
+#include "scene/skin_profile.hpp"
+
+// The cache key's guard against a changed reference: CMake hashes the sources into this
+// header in the build tree (see referenceSourceHash; the root CMakeLists.txt).
+#include <reference_source_sha256.hpp>  // generated: not a layer header
+#ifndef SKIN_REFERENCE_SOURCE_SHA256
+#error SKIN_REFERENCE_SOURCE_SHA256 must come from CMake (file(SHA256) over the reference sources)
+#endif
 
 namespace skin {
 namespace {
 
 namespace rs = reference_shading;
-
-// Bump when the algorithm changes what it computes, so old cache files stop matching.
-constexpr std::uint32_t kReferenceAlgorithmVersion = 4;  // 4: ambient and its occlusion
 
 // Runs body(i) for i in [0, count) on `threads` threads, handing out chunks of `chunk`.
 template <typename Body>
@@ -124,6 +129,45 @@ class LinearTexture {
   std::vector<Level> levels_;
 };
 
+// A kernel-size map as the GPU's blur reads it (gpu_scene.cpp uploads its red channel as R8,
+// GL_LINEAR, no mipmaps, CLAMP_TO_EDGE; poisson_blur.frag scales it by 255/128): the
+// multiplier m = bilinear(red) / 128 at the base level, 128 = 1x.
+class KernelMultiplierMap {
+ public:
+  KernelMultiplierMap() = default;
+  explicit KernelMultiplierMap(const Image& image)
+      : width_(image.width),
+        height_(image.height),
+        red_(static_cast<std::size_t>(width_) * height_) {
+    for (std::size_t i = 0; i < red_.size(); ++i) {
+      red_[i] = image.pixels[i * static_cast<std::size_t>(image.channels)];
+      max_ = std::max(max_, red_[i] / 128.0);
+    }
+  }
+  bool empty() const { return red_.empty(); }
+  double maxMultiplier() const { return max_; }
+  double sample(const glm::dvec2& uv) const {
+    if (empty() || !std::isfinite(uv.x) || !std::isfinite(uv.y)) return 1.0;
+    const double fx = uv.x * width_ - 0.5, fy = uv.y * height_ - 0.5;
+    const double x0 = std::floor(fx), y0 = std::floor(fy);
+    const double ax = fx - x0, ay = fy - y0;
+    const auto at = [&](double x, double y) {
+      const int xi = static_cast<int>(std::clamp(x, 0.0, width_ - 1.0));
+      const int yi = static_cast<int>(std::clamp(y, 0.0, height_ - 1.0));
+      return static_cast<double>(red_[static_cast<std::size_t>(yi) * width_ + xi]);
+    };
+    const double top = (1.0 - ax) * at(x0, y0) + ax * at(x0 + 1.0, y0);
+    const double bottom = (1.0 - ax) * at(x0, y0 + 1.0) + ax * at(x0 + 1.0, y0 + 1.0);
+    return ((1.0 - ay) * top + ay * bottom) / 128.0;
+  }
+
+ private:
+  int width_ = 0;
+  int height_ = 0;
+  std::vector<std::uint8_t> red_;
+  double max_ = 0.0;
+};
+
 // Where a ray crosses the plane of `hit`'s triangle, as barycentrics (u, v) of that plane
 // (outside the triangle too): the ray differential that gives the GPU's uv derivatives.
 std::optional<glm::dvec2> planeBarycentrics(const BvhTriangle& tri, const Ray& ray) {
@@ -143,7 +187,8 @@ struct ObjectShading {
   glm::dvec3 base_color{1.0};
   LinearTexture albedo;
   LinearTexture specular;
-  LinearTexture occlusion;  // glTF occlusionTexture: scales the ambient only
+  LinearTexture occlusion;          // glTF occlusionTexture: scales the ambient only
+  KernelMultiplierMap kernel_size;  // skin only: scales the profile
   double occlusion_strength = 1.0;
   double roughness = 0.45;
   double specular_intensity = 0.35;
@@ -181,6 +226,11 @@ void validate(const ReferenceOptions& o) {
   }
 }
 
+void validate(const Scene& scene, const ReferenceOptions& o) {
+  validate(o);
+  if (o.gpu_visibility) checkShadowVisibilityMap(*o.gpu_visibility, scene.lights.size());
+}
+
 void hashImage(Fnv1a64& h, const std::optional<Image>& image) {
   h.value(image.has_value());
   if (!image) return;
@@ -213,9 +263,20 @@ std::string defaultReferenceCacheDir() {
   return {};
 }
 
+const char* referenceSourceHash() {
+  return SKIN_REFERENCE_SOURCE_SHA256;
+}
+
 std::uint64_t referenceKey(const Scene& scene, const ReferenceOptions& options) {
   Fnv1a64 h;
-  h.value(kReferenceAlgorithmVersion);
+  const std::string source_hash = referenceSourceHash();
+  h.value(source_hash.size());
+  h.bytes(source_hash.data(), source_hash.size());
+  h.value(skinProfileGaussians().size());
+  for (const SkinProfileGaussian& g : skinProfileGaussians()) {
+    h.value(g.variance_mm2);
+    h.value(g.weight);
+  }
   h.value(options.width);
   h.value(options.height);
   h.value(options.sample_spacing_mm);
@@ -223,6 +284,18 @@ std::uint64_t referenceKey(const Scene& scene, const ReferenceOptions& options) 
   h.value(options.delta_variance_mm2);
   h.value(options.background);
   h.value(options.exposure);
+  h.value(options.scatter);
+  h.value(options.diffuse_only);
+  h.value(options.gpu_visibility != nullptr);
+  if (const ShadowVisibilityMap* map = options.gpu_visibility.get()) {
+    h.value(map->light);
+    h.value(map->world_to_shadow);
+    h.value(map->size);
+    hashVector(h, map->depth);
+    h.value(map->hair_size);
+    hashVector(h, map->hair_opacity_rgb);
+    h.value(map->normal_offset_m);
+  }
   h.value(scene.objects.size());
   for (const SceneObject& object : scene.objects) {
     h.value(object.role);
@@ -239,6 +312,7 @@ std::uint64_t referenceKey(const Scene& scene, const ReferenceOptions& options) 
     hashImage(h, m.base_color);
     hashImage(h, m.specular_map);
     hashImage(h, m.occlusion_map);
+    hashImage(h, m.kernel_size_map);
     h.value(m.occlusion_strength);
   }
   h.value(scene.lights.size());
@@ -262,7 +336,7 @@ std::uint64_t referenceKey(const Scene& scene, const ReferenceOptions& options) 
 }
 
 ReferenceImage renderReference(const Scene& scene, const ReferenceOptions& options) {
-  validate(options);
+  validate(scene, options);
   const auto start = std::chrono::steady_clock::now();
   const std::uint64_t key = referenceKey(scene, options);
   std::string cache_path;
@@ -282,7 +356,7 @@ ReferenceImage renderReference(const Scene& scene, const ReferenceOptions& optio
   }
 
   const int threads = std::max(1, options.threads);
-  const ReferenceScene traced(scene);
+  const ReferenceScene traced(scene, options.gpu_visibility);
   std::vector<ObjectShading> shading(scene.objects.size());
   for (std::size_t o = 0; o < scene.objects.size(); ++o) {
     const Material& m = scene.objects[o].material;
@@ -299,6 +373,9 @@ ReferenceImage renderReference(const Scene& scene, const ReferenceOptions& optio
     s.roughness = m.roughness;
     s.specular_intensity = m.specular_intensity;
     s.skin = scene.objects[o].role == MeshRole::kSkin;
+    if (s.skin && m.kernel_size_map && !m.kernel_size_map->empty()) {
+      s.kernel_size = KernelMultiplierMap(*m.kernel_size_map);
+    }
   }
 
   // 1. Primary rays through pixel centres, clipped to the near and far planes exactly as the
@@ -333,7 +410,8 @@ ReferenceImage renderReference(const Scene& scene, const ReferenceOptions& optio
     hits[i] = traced.trace(pixelRay(x, row), true);
   });
 
-  // 2. Surface samples on every skin triangle, each with its irradiance.
+  // 2. Surface samples on every skin triangle, each with its irradiance (none without scatter:
+  // M = E(p) needs no neighbours).
   struct PlacedSample {
     std::uint32_t object, triangle;
     TrianglePoint point;
@@ -342,7 +420,7 @@ ReferenceImage renderReference(const Scene& scene, const ReferenceOptions& optio
   {
     const double spacing_m = options.sample_spacing_mm * 1e-3;
     std::vector<TrianglePoint> points;
-    for (std::uint32_t o = 0; o < scene.objects.size(); ++o) {
+    for (std::uint32_t o = 0; o < scene.objects.size() && options.scatter; ++o) {
       if (!shading[o].skin) continue;
       const Mesh& mesh = scene.objects[o].mesh;
       for (std::uint32_t t = 0; t < mesh.triangleCount(); ++t) {
@@ -371,10 +449,19 @@ ReferenceImage renderReference(const Scene& scene, const ReferenceOptions& optio
   DiffusionOptions diffusion_options;
   diffusion_options.cutoff_sigmas = options.cutoff_sigmas;
   diffusion_options.delta_variance_mm2 = options.delta_variance_mm2;
+  // The widest profile any skin point asks for: 1 where a skin object has no map.
+  diffusion_options.max_multiplier = 0.0;
+  for (const ObjectShading& s : shading) {
+    if (!s.skin) continue;
+    diffusion_options.max_multiplier =
+        std::max(diffusion_options.max_multiplier,
+                 s.kernel_size.empty() ? 1.0 : s.kernel_size.maxMultiplier());
+  }
   const SurfaceDiffusion diffusion(samples, diffusion_options);
   samples = {};
 
-  // 3. Shade each pixel: albedo · M + Σ radiance · specular · V, tone map, sRGB.
+  // 3. Shade each pixel: albedo · M + Σ radiance · specular · V (no specular when
+  // diffuse_only), tone map, sRGB.
   ReferenceImage image;
   image.width = width;
   image.height = height;
@@ -388,6 +475,7 @@ ReferenceImage renderReference(const Scene& scene, const ReferenceOptions& optio
   const auto specularOfAllLights = [&](const glm::dvec3& n, const glm::dvec3& v, double roughness,
                                        double rho_s, const SurfaceIrradiance& e) {
     glm::dvec3 specular(0.0);
+    if (options.diffuse_only) return specular;
     const auto& lights = traced.lights();
     for (std::size_t l = 0; l < lights.size(); ++l) {
       specular +=
@@ -432,12 +520,19 @@ ReferenceImage renderReference(const Scene& scene, const ReferenceOptions& optio
       // The ambient at the pixel with the pixel's occlusion: the delta Gaussians' share of
       // skin (the wide ones gather the surface samples) and all of the rest's diffuse.
       const SurfaceIrradiance e = traced.irradiance(hit, n, occlusion);
+      // The kernel-size multiplier at p's uv0, as the light-map texel at p reads it.
       const glm::dvec3 diffused =
-          s.skin ? diffusion.diffusedIrradiance((hit.position - origin_m) * 1e3, e.irradiance)
-                 : e.irradiance;
+          s.skin && options.scatter
+              ? diffusion.diffusedIrradiance((hit.position - origin_m) * 1e3, e.irradiance,
+                                             s.kernel_size.sample(uv))
+              : e.irradiance;
       color = (albedo * diffused + specularOfAllLights(n, v, s.roughness, rho_s, e)) * exposure;
       tone_mapped = true;
-      if (s.skin) image.mask[i] = 255;
+      if (s.skin) {
+        const bool thin =
+            !s.kernel_size.empty() && s.kernel_size.sample(uv) >= kThinSkinKernelMultiplier;
+        image.mask[i] = thin ? kMaskThinSkin : kMaskSkin;
+      }
     }
     glm::dvec3 display;
     for (int c = 0; c < 3; ++c) {

@@ -13,7 +13,10 @@ bool finite(const glm::dvec3& v) {
 
 }  // namespace
 
-ReferenceScene::ReferenceScene(const Scene& scene) : scene_(&scene) {
+ReferenceScene::ReferenceScene(const Scene& scene,
+                               std::shared_ptr<const ShadowVisibilityMap> gpu_visibility)
+    : scene_(&scene), gpu_visibility_(std::move(gpu_visibility)) {
+  if (gpu_visibility_) checkShadowVisibilityMap(*gpu_visibility_, scene.lights.size());
   std::vector<BvhTriangle> triangles;
   std::vector<BvhTriangle> hair_triangles;
   glm::dvec3 lo(1e300), hi(-1e300);
@@ -178,15 +181,38 @@ glm::dvec2 ReferenceScene::uv0(const SurfaceHit& hit) const {
          glm::dvec2(mesh.uv0[idx[1]]) * hit.u + glm::dvec2(mesh.uv0[idx[2]]) * hit.v;
 }
 
+bool ReferenceScene::blocked(const SurfaceHit& hit, bool hair, Ray* ray) const {
+  const double g_dot_l = glm::dot(hit.geometric_normal, ray->direction);
+  if (hair) {
+    // Cards have no inside: start on the light's side, off the card itself.
+    ray->origin =
+        hit.position + hit.geometric_normal * (g_dot_l >= 0.0 ? ray_offset_m_ : -ray_offset_m_);
+    return bvh_.occluded(*ray, true);
+  }
+  // Outside the surface (see the header). Leaving it, the ray sees its own triangle as a back
+  // face; entering it (the smooth normal faces the light, the flat triangle does not), its
+  // first front face is where it enters the body: its own triangle, or within a lateral
+  // offset of an edge the neighbour. Past that entry, the body's own faces are back faces.
+  ray->origin = hit.position + hit.geometric_normal * ray_offset_m_;
+  if (g_dot_l >= 0.0) return bvh_.occluded(*ray, true);
+  const std::optional<RayHit> entry = bvh_.closestHit(*ray, true);
+  if (!entry) return false;
+  Ray past = *ray;
+  past.t_min = entry->t;
+  return bvh_.occluded(past, true, entry->triangle);
+}
+
 SurfaceIrradiance ReferenceScene::irradiance(const SurfaceHit& hit, const glm::dvec3& normal,
                                              double ambient_occlusion) const {
   SurfaceIrradiance result;
   result.visibility.assign(lights_.size(), 1.0);
   result.irradiance = ambient_.irradiance(normal) * ambient_occlusion;
+  const bool hair = scene_->objects[hit.object].role == MeshRole::kHair;
   for (std::size_t i = 0; i < lights_.size(); ++i) {
     const Light& light = lights_[i];
     const double n_dot_l = glm::dot(normal, light.direction);
-    if (!light.casts_shadow) {
+    const bool gpu_shadowed = gpu_visibility_ && static_cast<int>(i) == gpu_visibility_->light;
+    if (!light.casts_shadow || (gpu_visibility_ && !gpu_shadowed)) {
       if (n_dot_l > 0.0) result.irradiance += light.radiance * n_dot_l;
       continue;
     }
@@ -195,12 +221,16 @@ SurfaceIrradiance ReferenceScene::irradiance(const SurfaceHit& hit, const glm::d
       result.visibility[i] = 0.0;
       continue;
     }
-    // Start on the light's side of the triangle's plane, so the ray cannot hit its own triangle.
-    const double side = glm::dot(hit.geometric_normal, light.direction) >= 0.0 ? 1.0 : -1.0;
+    if (gpu_shadowed) {
+      const glm::dvec3 transmittance =
+          gpu_visibility_->transmittance(hit.position + normal * gpu_visibility_->normal_offset_m);
+      result.visibility[i] = (transmittance.r + transmittance.g + transmittance.b) / 3.0;
+      result.irradiance += light.radiance * n_dot_l * transmittance;
+      continue;
+    }
     Ray ray;
-    ray.origin = hit.position + hit.geometric_normal * (side * ray_offset_m_);
     ray.direction = light.direction;
-    if (bvh_.occluded(ray)) {
+    if (blocked(hit, hair, &ray)) {
       result.visibility[i] = 0.0;
       continue;
     }

@@ -3,13 +3,32 @@
 // strands) under another, with what a hit needs for shading (interpolated normal, uv0, the
 // object's material) and irradiance with ray-cast shadows: opaque casters block, hair
 // transmits 1 - alpha * (1 - colour) per channel per layer, as light through a strand does.
+//
+// Shadow rays from an opaque surface start outside it: at the point offset along its flat
+// triangle's geometric normal (the counter-clockwise side, outward on a closed body), and they
+// ignore the triangle they start from and every back face (a triangle whose geometric normal
+// points along the ray: the ray is leaving a closed body through it). Where the smooth
+// (interpolated) normal faces the light but the flat triangle does not, such a ray passes
+// through its own triangle into the body and out again, and is lit, as the smooth surface the
+// normals describe is. (Starting on the light's side of the triangle instead puts the origin
+// inside the body there, and the body's far side shadows it: a faceted band along the
+// terminator.) Near an edge such a ray may enter through the neighbouring triangle instead
+// (the origin's offset moves the crossing sideways by offset / tan of the grazing angle), so
+// what is ignored is the ray's entry: its first front face, its own triangle or that
+// neighbour. The price: an open, one-sided surface casts shadows only towards its front (seen
+// from behind it is a back face); the GPU's shadow map draws both faces. Closed meshes, as the
+// default head's, cast the same either way. Hair is a separate hierarchy, both faces, as
+// before. With a ShadowVisibilityMap, its light's visibility is the GPU's shadow map evaluated
+// at the point (plus the map's normal offset) instead, and every other light is unshadowed.
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <vector>
 
 #include "reference/bvh.hpp"
+#include "reference/shadow_visibility.hpp"
 #include "scene/scene.hpp"
 
 namespace skin {
@@ -26,8 +45,9 @@ struct SurfaceHit {
 struct SurfaceIrradiance {
   glm::dvec3 irradiance{0.0};      // Σ radiance · max(N·L, 0) · V + ambient(N) · occlusion
   std::vector<double> visibility;  // per light: 1 lit, 0 shadowed or facing away (casters),
-                                   // the mean hair transmittance between (through hair);
-                                   // always 1 for lights that cast no shadow
+                                   // the mean hair transmittance between (through hair), or
+                                   // the GPU map's mean transmittance; always 1 for lights
+                                   // that cast no shadow
 };
 
 // One hair surface a ray crosses: where, and its colour (linear) and alpha there.
@@ -38,7 +58,11 @@ struct HairLayer {
 
 class ReferenceScene {
  public:
-  explicit ReferenceScene(const Scene& scene);
+  // `gpu_visibility`: shadow the map's light with the GPU's shadow map instead of rays, and
+  // no other light (the GPU shadows only its first caster). Throws std::invalid_argument when
+  // its light index or sizes do not fit.
+  explicit ReferenceScene(const Scene& scene,
+                          std::shared_ptr<const ShadowVisibilityMap> gpu_visibility = nullptr);
 
   // The closest opaque surface (hair is not opaque: see hairLayers).
   std::optional<SurfaceHit> trace(const Ray& ray, bool cull_back_faces) const;
@@ -53,8 +77,7 @@ class ReferenceScene {
   // zero where they cancel or are not finite, the way the shaders treat such normals.
   glm::dvec3 shadingNormal(const SurfaceHit& hit) const;
   glm::dvec2 uv0(const SurfaceHit& hit) const;
-  // E at a surface point: every light, shadowed by ray casting towards it against all meshes
-  // (from the point offset along the geometric normal, to the light's side) when it casts
+  // E at a surface point: every light, shadowed (see the top of this file) when it casts
   // shadows, plus the scene's ambient, unshadowed, times `ambient_occlusion` (the material's
   // glTF occlusion at the point, 1 without a map), as the irradiance and final passes add it.
   SurfaceIrradiance irradiance(const SurfaceHit& hit, const glm::dvec3& normal,
@@ -93,12 +116,16 @@ class ReferenceScene {
     const Mesh* mesh = nullptr;
     std::uint32_t first_global_triangle = 0;
   };
+  // Whether opaque geometry blocks `ray` (its direction set) from `hit`; sets its origin.
+  bool blocked(const SurfaceHit& hit, bool hair, Ray* ray) const;
+
   const Scene* scene_;
   std::vector<ObjectGeometry> objects_;
   std::vector<std::uint32_t> triangle_object_;  // global triangle → object
   std::vector<std::uint32_t> triangle_local_;   // global triangle → triangle in its mesh
   std::vector<Light> lights_;
   Ambient ambient_;
+  std::shared_ptr<const ShadowVisibilityMap> gpu_visibility_;
   std::vector<std::uint32_t> hair_object_;  // hair hierarchy's triangle → object
   std::vector<std::uint32_t> hair_local_;
   double ray_offset_m_ = 1e-6;

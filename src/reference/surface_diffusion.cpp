@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <tuple>
+#include <type_traits>
 
 #include "scene/skin_profile.hpp"
 
@@ -39,20 +41,26 @@ void placeTriangleSamples(const glm::dvec3& a, const glm::dvec3& b, const glm::d
 }
 
 SurfaceDiffusion::SurfaceDiffusion(const std::vector<DiffusionSample>& samples,
-                                   const DiffusionOptions& options) {
-  double max_cutoff = 0.0;
+                                   const DiffusionOptions& options)
+    : delta_variance_mm2_(options.delta_variance_mm2),
+      max_multiplier_(std::max(options.max_multiplier, 0.0)) {
+  const double max_m2 = max_multiplier_ * max_multiplier_;
+  double max_cutoff = 0.0, max_cutoff_at_max = 0.0;
   for (const SkinProfileGaussian& g : skinProfileGaussians()) {
-    if (g.variance_mm2 <= options.delta_variance_mm2) {
-      delta_weight_ += g.weight;
+    if (g.variance_mm2 <= options.delta_variance_mm2) delta_weight_ += g.weight;
+    if (g.variance_mm2 * max_m2 <= options.delta_variance_mm2) {
+      always_delta_weight_ += g.weight;
       continue;
     }
     const double cutoff = options.cutoff_sigmas * std::sqrt(g.variance_mm2);
     // The 1 / (2πv) normalisation cancels in the weight-normalised gather.
-    wide_.push_back({1.0 / (2.0 * g.variance_mm2), cutoff * cutoff, g.weight});
-    max_cutoff = std::max(max_cutoff, cutoff);
+    wide_.push_back({g.variance_mm2, cutoff * cutoff, g.weight});
+    if (g.variance_mm2 > options.delta_variance_mm2) max_cutoff = std::max(max_cutoff, cutoff);
+    max_cutoff_at_max = std::max(max_cutoff_at_max, cutoff);
   }
-  cell_mm_ = std::max(max_cutoff, 1e-6);
-  max_cutoff2_mm2_ = max_cutoff * max_cutoff;
+  // Cells as large as the widest cutoff at multiplier 1 (27 cells cover it); larger multipliers
+  // search further out. Only Gaussians wide above m = 1: the widest of them.
+  cell_mm_ = std::max(max_cutoff > 0.0 ? max_cutoff : max_cutoff_at_max, 1e-6);
   if (wide_.empty()) return;
 
   std::vector<std::uint64_t> keys(samples.size());
@@ -78,13 +86,32 @@ std::uint64_t SurfaceDiffusion::cellKey(const glm::dvec3& p) const {
 }
 
 glm::dvec3 SurfaceDiffusion::diffusedIrradiance(const glm::dvec3& p_mm,
-                                                const glm::dvec3& irradiance_at_p) const {
-  glm::dvec3 result = delta_weight_ * irradiance_at_p;
-  if (wide_.empty()) return result;
+                                                const glm::dvec3& irradiance_at_p,
+                                                double multiplier) const {
+  const double m = std::isfinite(multiplier) ? std::clamp(multiplier, 0.0, max_multiplier_) : 1.0;
+  const double m2 = m * m;
+  glm::dvec3 result = always_delta_weight_ * irradiance_at_p;
+  // The profile at this multiplier: the Gaussians still wide, with their scaled variances.
   constexpr std::size_t kMaxWide = 8;
+  static_assert(std::tuple_size_v<std::decay_t<decltype(skinProfileGaussians())>> <= kMaxWide);
+  double inv_two_variance[kMaxWide], cutoff2_mm2[kMaxWide];
+  glm::dvec3 weight[kMaxWide];
+  std::size_t n = 0;
+  double max_cutoff2_mm2 = 0.0;
+  for (const WideGaussian& g : wide_) {
+    if (g.variance_mm2 * m2 <= delta_variance_mm2_) {
+      result += g.weight * irradiance_at_p;
+      continue;
+    }
+    inv_two_variance[n] = 1.0 / (2.0 * g.variance_mm2 * m2);
+    cutoff2_mm2[n] = g.cutoff_sigmas2_variance_mm2 * m2;
+    weight[n] = g.weight;
+    max_cutoff2_mm2 = std::max(max_cutoff2_mm2, cutoff2_mm2[n]);
+    ++n;
+  }
+  if (n == 0) return result;
   glm::dvec3 sum_e[kMaxWide];
   double sum_w[kMaxWide];
-  const std::size_t n = std::min(wide_.size(), kMaxWide);
   for (std::size_t k = 0; k < n; ++k) {
     sum_e[k] = glm::dvec3(0.0);
     sum_w[k] = 0.0;
@@ -93,19 +120,23 @@ glm::dvec3 SurfaceDiffusion::diffusedIrradiance(const glm::dvec3& p_mm,
   const auto cx = static_cast<std::int64_t>(c.x);
   const auto cy = static_cast<std::int64_t>(c.y);
   const auto cz = static_cast<std::int64_t>(c.z);
-  for (std::int64_t dz = -1; dz <= 1; ++dz) {
-    for (std::int64_t dy = -1; dy <= 1; ++dy) {
-      for (std::int64_t dx = -1; dx <= 1; ++dx) {
+  // Cells within the cutoff of p's cell: one ring at m <= 1, two at m <= 2.
+  // (Less a rounding margin, so m = 1 stays one ring.)
+  const auto reach =
+      static_cast<std::int64_t>(std::ceil(std::sqrt(max_cutoff2_mm2) / cell_mm_ - 1e-9));
+  for (std::int64_t dz = -reach; dz <= reach; ++dz) {
+    for (std::int64_t dy = -reach; dy <= reach; ++dy) {
+      for (std::int64_t dx = -reach; dx <= reach; ++dx) {
         const auto it = cells_.find(packCell(cx + dx, cy + dy, cz + dz));
         if (it == cells_.end()) continue;
         for (std::uint32_t i = it->second.begin; i < it->second.end; ++i) {
           const PackedSample& s = samples_[i];
           const glm::dvec3 d = s.position - p_mm;
           const double r2 = glm::dot(d, d);
-          if (r2 >= max_cutoff2_mm2_) continue;
+          if (r2 >= max_cutoff2_mm2) continue;
           for (std::size_t k = 0; k < n; ++k) {
-            if (r2 >= wide_[k].cutoff2_mm2) continue;
-            const double g = std::exp(-r2 * wide_[k].inv_two_variance);
+            if (r2 >= cutoff2_mm2[k]) continue;
+            const double g = std::exp(-r2 * inv_two_variance[k]);
             sum_e[k] += g * s.area_irradiance;
             sum_w[k] += g * s.area;
           }
@@ -116,7 +147,7 @@ glm::dvec3 SurfaceDiffusion::diffusedIrradiance(const glm::dvec3& p_mm,
   for (std::size_t k = 0; k < n; ++k) {
     // No sample within reach (a point off the sampled surface): the Gaussian acts as a delta.
     const glm::dvec3 blurred = sum_w[k] > 0.0 ? sum_e[k] / sum_w[k] : irradiance_at_p;
-    result += wide_[k].weight * blurred;
+    result += weight[k] * blurred;
   }
   return result;
 }

@@ -18,6 +18,10 @@
 //   redistributes light and neither creates nor destroys it.
 // - Distances are straight-line (Euclidean) between surface points, not geodesic: light reaches
 //   through thin parts such as ears, which is what diffusion through the volume does.
+// - A kernel-size multiplier m at p (the material's kernel-size map, as the GPU's blur scales
+//   every radius by it) scales the profile: each Gaussian's variance times m², the delta test
+//   on the scaled variance, distances unchanged. The grid keeps the cell size of m = 1 and
+//   searches as many cells around p as the scaled cutoff needs.
 #pragma once
 
 #include <cstdint>
@@ -37,6 +41,7 @@ struct DiffusionSample {
 struct DiffusionOptions {
   double cutoff_sigmas = 3.0;
   double delta_variance_mm2 = 0.01;  // Gaussians at most this wide act as a delta
+  double max_multiplier = 1.0;       // the largest kernel-size multiplier diffusedIrradiance gets
 };
 
 // Where to put samples on one triangle: each side is cut into k = ceil(sqrt(area) / spacing)
@@ -55,18 +60,21 @@ class SurfaceDiffusion {
   explicit SurfaceDiffusion(const std::vector<DiffusionSample>& samples,
                             const DiffusionOptions& options = {});
 
-  // M(p) for a surface point p whose own irradiance is `irradiance_at_p`.
-  glm::dvec3 diffusedIrradiance(const glm::dvec3& p_mm, const glm::dvec3& irradiance_at_p) const;
+  // M(p) for a surface point p whose own irradiance is `irradiance_at_p`, with the profile
+  // scaled by the kernel-size multiplier `multiplier` (clamped to [0, max_multiplier]).
+  glm::dvec3 diffusedIrradiance(const glm::dvec3& p_mm, const glm::dvec3& irradiance_at_p,
+                                double multiplier = 1.0) const;
 
   std::size_t sampleCount() const { return samples_.size(); }
-  // The summed RGB weight of the Gaussians treated as a delta.
+  // The summed RGB weight of the Gaussians treated as a delta at multiplier 1.
   const glm::dvec3& deltaWeight() const { return delta_weight_; }
   double cellSizeMm() const { return cell_mm_; }
 
  private:
+  // A Gaussian wide enough at max_multiplier to be gathered.
   struct WideGaussian {
-    double inv_two_variance;
-    double cutoff2_mm2;
+    double variance_mm2;
+    double cutoff_sigmas2_variance_mm2;  // cutoff² at multiplier 1
     glm::dvec3 weight;
   };
   struct PackedSample {
@@ -81,8 +89,10 @@ class SurfaceDiffusion {
 
   std::vector<WideGaussian> wide_;
   glm::dvec3 delta_weight_{0.0};
+  glm::dvec3 always_delta_weight_{0.0};  // the Gaussians a delta even at max_multiplier
+  double delta_variance_mm2_ = 0.01;
+  double max_multiplier_ = 1.0;
   double cell_mm_ = 1.0;
-  double max_cutoff2_mm2_ = 0.0;
   std::vector<PackedSample> samples_;  // sorted by cell
   std::unordered_map<std::uint64_t, CellRange> cells_;
 };

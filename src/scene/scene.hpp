@@ -48,6 +48,13 @@ struct Mesh {
 // and still cast shadows.
 enum class MeshRole { kSkin, kHair, kOpaque };
 
+// Thin, translucent skin (ears, where the kernel-size map is near 2x): the kernel-size multiplier
+// (red / 128) at or above which skin counts as thin. The cull pass never culls it (its blur
+// support wraps round a rim a millimetre or two in radius) and the bench measures its
+// scattering apart (light diffuses through it from the other side, which a blur over one
+// surface cannot do).
+inline constexpr float kThinSkinKernelMultiplier = 1.75f;
+
 struct Material {
   std::string name;
   glm::vec4 base_color_factor{1.0f};
