@@ -30,7 +30,9 @@ void addPlatformOption(CLI::App& command, std::optional<PlatformChoice>* platfor
 
 void addSceneOptions(CLI::App& command, std::string* scene_path, std::string* sidecar) {
   command.add_option("--scene", *scene_path,
-                     "glTF 2.0 file (.gltf/.glb) instead of the built-in head");
+                     "glTF 2.0 file (.gltf/.glb), or a built-in scene: builtin:head (the "
+                     "default) or builtin:slab (a flat slab of skin with a straight shadow edge, "
+                     "whose scattered answer is known in closed form)");
   command.add_option("--sidecar", *sidecar,
                      "Side-car JSON for --scene: mesh roles and external maps (default: "
                      "<scene>.skin.json next to the file)");

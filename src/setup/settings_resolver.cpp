@@ -6,6 +6,8 @@
 #include "config/board_catalog.hpp"
 #include "scene/default_head.hpp"
 #include "scene/gltf_loader.hpp"
+#include "scene/input_error.hpp"
+#include "scene/slab_scene.hpp"
 #include "setup/bad_option.hpp"
 
 namespace skin {
@@ -85,6 +87,7 @@ RenderSettings resolveRenderSettings(const BoardConfig& board, const std::string
   if (o.blur_radius_scale) s.blur_radius_scale = *o.blur_radius_scale;
   if (o.cull) s.cull = *o.cull;
   if (o.msaa_samples) s.msaa_samples = *o.msaa_samples;
+  if (o.diffuse_only) s.diffuse_only = *o.diffuse_only;
   return s;
 }
 
@@ -131,6 +134,17 @@ ContextSetup resolveForContext(BoardSetup before, const SetupRequest& request,
 
 Scene loadSceneOrDefault(const std::string& path, const std::string& sidecar) {
   if (path.empty()) return makeDefaultHeadScene();
+  // "builtin:" names a scene made in code; no file of that name is looked for.
+  const std::string builtin_prefix = "builtin:";
+  if (path.compare(0, builtin_prefix.size(), builtin_prefix) == 0) {
+    const std::string name = path.substr(builtin_prefix.size());
+    if (!sidecar.empty()) {
+      throw InputError("--sidecar " + sidecar + ": side-cars apply to glTF files, not to " + path);
+    }
+    if (name == "head") return makeDefaultHeadScene();
+    if (name == "slab") return makeSlabScene();
+    throw InputError("--scene " + path + ": no such built-in scene (builtin:head, builtin:slab)");
+  }
   LoadOptions load_options;
   load_options.sidecar_path = sidecar;
   LoadResult loaded = loadGltfScene(path, load_options);

@@ -42,7 +42,8 @@ struct SettingsOverrides {
   std::optional<bool> dilation;
   std::optional<float> blur_radius_scale;
   std::optional<bool> cull;
-  std::optional<int> msaa_samples;  // --msaa: 1, 2, 4, 8 or 16
+  std::optional<int> msaa_samples;   // --msaa: 1, 2, 4, 8 or 16
+  std::optional<bool> diffuse_only;  // --diffuse-only: no specular (measurement)
 };
 
 // Everything a command asks of the resolver.
@@ -107,8 +108,10 @@ ContextSetup resolveForContext(BoardSetup before, const SetupRequest& request,
 
 // --- The scene ------------------------------------------------------------------------------
 
-// The built-in head when `path` is empty, else the glTF file (with its side-car); the loader's
-// warnings go to stderr, one line each. Throws InputError for a bad file.
+// The built-in head when `path` is empty or "builtin:head", the slab (scene/slab_scene.hpp) for
+// "builtin:slab", else the glTF file (with its side-car); the loader's warnings go to stderr,
+// one line each. "builtin:" is reserved: a file of that name is never looked for. Throws
+// InputError for a bad file, an unknown built-in name and a side-car given with a built-in.
 Scene loadSceneOrDefault(const std::string& path, const std::string& sidecar);
 
 }  // namespace skin
