@@ -30,6 +30,10 @@ uniform bool u_preintegrated;      // skin with technique preintegrated
 uniform mediump sampler2D u_preintegrated_lut;  // u = N.L * 0.5 + 0.5, v = curvature
 uniform vec2 u_lut_curvature_range;             // 1/mm at v = 0 and v = 1
 uniform bool u_alpha_blend;        // hair: output the albedo's alpha for blending
+// Measurement only (bench, --diffuse-only): no specular, and the linear value itself, neither
+// tone mapped nor encoded, into a float target, so the diffuse model can be compared alone.
+uniform bool u_diffuse_only;
+uniform bool u_linear_output;
 uniform float u_alpha_cutoff;
 
 in vec3 v_position_head;
@@ -146,11 +150,12 @@ void main() {
 
   vec3 specular = vec3(0.0);
   for (int i = 0; i < MAX_LIGHTS; ++i) {
-    if (i >= u_light_count) break;
+    if (i >= u_light_count || u_diffuse_only) break;
     vec3 visibility = (i == u_shadow_light) ? key_visibility : vec3(1.0);
     specular += u_light_radiance[i] * visibility *
                 kelemenSzirmayKalos(n, u_light_direction[i], v, u_roughness, rho_s);
   }
   vec3 color = (albedo * irradiance + specular) * u_exposure;
-  o_color = vec4(srgbEncode(toneMap(color)), u_alpha_blend ? base.a : 1.0);
+  vec3 stored = u_linear_output ? color : srgbEncode(toneMap(color));
+  o_color = vec4(stored, u_alpha_blend ? base.a : 1.0);
 }

@@ -5,6 +5,9 @@
 skin_add_test(test_blur_kernel SOURCES test_blur_kernel.cpp LIBS skin_render)
 skin_add_test(test_fp16_model SOURCES test_fp16_model.cpp LIBS skin_render)
 skin_add_test(test_preintegrated_lut SOURCES test_preintegrated_lut.cpp LIBS skin_render)
+# The pre-integrated LUT on a sphere against the CPU reference's scattering (GL).
+skin_add_test(test_preintegrated_sphere GL SOURCES test_preintegrated_sphere.cpp
+              LIBS skin_render skin_reference)
 skin_add_test(test_shader_log SOURCES test_shader_log.cpp LIBS skin_render)
 skin_add_test(test_shader_limits GL SOURCES test_shader_limits.cpp LIBS skin_passes)
 skin_add_test(test_irradiance_pass GL SOURCES test_irradiance_pass.cpp LIBS skin_render)

@@ -65,6 +65,9 @@ void addSettingsOverrideOptions(CLI::App& command, SettingsOverrides* o) {
       ->default_str("1");
   command.add_flag_callback(
       "--no-cull", [o] { o->cull = false; }, "Turn texture-space culling off (for comparison)");
+  command.add_flag_callback(
+      "--diffuse-only", [o] { o->diffuse_only = true; },
+      "Draw albedo x diffuse only, no specular (to compare the diffuse model alone)");
   addMsaaOption(command, &o->msaa_samples);
 }
 

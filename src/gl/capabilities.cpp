@@ -71,10 +71,12 @@ GlCapabilities detectCapabilities(const GlProcAddress& proc_address) {
   if (caps.is_gles) {
     caps.half_float_render_targets =
         GLAD_GL_EXT_color_buffer_half_float || GLAD_GL_EXT_color_buffer_float;
+    caps.float_render_targets = GLAD_GL_EXT_color_buffer_float;
     caps.timer_query = GLAD_GL_EXT_disjoint_timer_query && glad_glGetQueryObjectui64vEXT;
     caps.timer_query_disjoint = caps.timer_query;
   } else {
     caps.half_float_render_targets = true;  // core since GL 3.0
+    caps.float_render_targets = true;
     // Desktop GL names the 64-bit query read without the EXT suffix (core in 3.3).
     auto core_read =
         reinterpret_cast<PFNGLGETQUERYOBJECTUI64VEXTPROC>(proc_address("glGetQueryObjectui64v"));

@@ -20,6 +20,8 @@ struct GlCapabilities {
   // Float colour attachments: EXT_color_buffer_half_float / EXT_color_buffer_float on GLES,
   // core on desktop GL.
   bool half_float_render_targets = false;
+  // 32-bit float colour attachments: EXT_color_buffer_float on GLES, core on desktop GL.
+  bool float_render_targets = false;
   // GPU timer queries: EXT_disjoint_timer_query on GLES, core (ARB_timer_query) on GL >= 3.3.
   bool timer_query = false;
   bool timer_query_disjoint = false;  // GL_GPU_DISJOINT_EXT must be checked

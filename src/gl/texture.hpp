@@ -22,6 +22,7 @@ inline constexpr TextureFormat kRgba8{GL_RGBA8, GL_RGBA, GL_UNSIGNED_BYTE, 4, "R
 inline constexpr TextureFormat kSrgba8{GL_SRGB8_ALPHA8, GL_RGBA, GL_UNSIGNED_BYTE, 4,
                                        "SRGB8_ALPHA8"};
 inline constexpr TextureFormat kRgba16f{GL_RGBA16F, GL_RGBA, GL_HALF_FLOAT, 8, "RGBA16F"};
+inline constexpr TextureFormat kRgba32f{GL_RGBA32F, GL_RGBA, GL_FLOAT, 16, "RGBA32F"};
 inline constexpr TextureFormat kR8{GL_R8, GL_RED, GL_UNSIGNED_BYTE, 1, "R8"};
 inline constexpr TextureFormat kDepth24{GL_DEPTH_COMPONENT24, GL_DEPTH_COMPONENT, GL_UNSIGNED_INT,
                                         4, "DEPTH_COMPONENT24"};
@@ -143,6 +144,7 @@ class DepthTarget {
   const Texture2D& texture() const { return depth_; }
   const Texture2D& hairOpacity() const { return color_; }
   bool hasHairOpacity() const { return static_cast<bool>(color_); }
+  GLuint framebuffer() const { return framebuffer_.get(); }
   int size() const { return depth_.width(); }
   std::size_t bytes() const { return depth_.bytes() + (color_ ? color_.bytes() : 0); }
   explicit operator bool() const { return static_cast<bool>(framebuffer_); }

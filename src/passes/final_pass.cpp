@@ -18,14 +18,20 @@ void FinalPass::run(const RenderTarget& target, const std::vector<MeshDraw>& obj
   glCullFace(GL_BACK);
   glFrontFace(GL_CCW);
   // The background is written sRGB-encoded, like everything the final pass writes.
-  glClearColor(srgbEncode(inputs.background.r), srgbEncode(inputs.background.g),
-               srgbEncode(inputs.background.b), 1.0f);
+  if (inputs.linear_output) {
+    glClearColor(inputs.background.r, inputs.background.g, inputs.background.b, 1.0f);
+  } else {
+    glClearColor(srgbEncode(inputs.background.r), srgbEncode(inputs.background.g),
+                 srgbEncode(inputs.background.b), 1.0f);
+  }
   glClearDepthf(1.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   program_.use();
   setLightingUniforms(program_, lighting);
   program_.set("u_camera_position_head", inputs.camera_position_head);
   program_.set("u_exposure", inputs.exposure);
+  program_.set("u_diffuse_only", inputs.diffuse_only ? 1 : 0);
+  program_.set("u_linear_output", inputs.linear_output ? 1 : 0);
   program_.set("u_light_map", unit::kLightMap);
   program_.set("u_light_map_decode", inputs.light_map_decode);
   if (inputs.light_map) inputs.light_map->bind(unit::kLightMap);

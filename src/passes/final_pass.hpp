@@ -17,6 +17,10 @@ struct FinalInputs {
   // (N.L, curvature in 1/mm over [min, max]).
   const Texture2D* preintegrated_lut = nullptr;
   glm::vec2 lut_curvature_range_per_mm{0.0f, 1.0f};
+  bool diffuse_only = false;  // no specular (measurement: the diffuse model alone)
+  // The linear colour, neither tone mapped nor sRGB-encoded, for a float target (measurement);
+  // the background is then cleared to its linear value too.
+  bool linear_output = false;
 };
 
 class FinalPass {

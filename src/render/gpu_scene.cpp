@@ -93,10 +93,10 @@ MeshDraw GpuScene::draw(std::size_t index, const DrawTransforms& transforms,
   draw.object_to_clip = glm::mat4(transforms.head_to_clip * object_to_head);
   draw.object_to_shadow = glm::mat4(transforms.shadow.head_to_shadow * object_to_head);
   draw.object_to_light_clip = glm::mat4(transforms.shadow.head_to_light_clip * object_to_head);
-  // ~1.5 shadow texels along the normal, in object units (undo the model's scale).
+  // kShadowNormalOffsetTexels along the normal, in object units (undo the model's scale).
   const double model_scale = std::cbrt(std::abs(glm::determinant(glm::dmat3(object.model))));
-  draw.shadow_normal_offset =
-      static_cast<float>(1.5 * transforms.shadow.texel_m / std::max(model_scale, 1e-12));
+  draw.shadow_normal_offset = static_cast<float>(
+      kShadowNormalOffsetTexels * transforms.shadow.texel_m / std::max(model_scale, 1e-12));
   draw.material = object.material;
   draw.role = object.role;
   draw.use_light_map = use_light_map && object.role == MeshRole::kSkin;

@@ -16,6 +16,10 @@
 
 namespace skin {
 
+// How far the shadow lookups move off the surface along its normal, in shadow texels: lit
+// surfaces must not shadow themselves (acne) where the depth bias alone is not enough.
+inline constexpr double kShadowNormalOffsetTexels = 1.5;
+
 struct GpuObject {
   MeshBuffer mesh;
   Texture2D albedo;

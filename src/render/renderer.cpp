@@ -49,9 +49,13 @@ Renderer::Renderer(const GlCapabilities& caps, const Scene& scene, const RenderS
   final_pass_ = std::make_unique<FinalPass>();
   if (settings.technique == Technique::kPreintegrated) {
     // Built at start-up from the same six Gaussians the blur is fitted to.
-    const PreintegratedLut lut = buildPreintegratedLut();
-    const std::vector<std::uint8_t> texels = lut.toRgba8();
-    preintegrated_lut_ = Texture2D(lut.width, lut.height, formats::kRgba8, texels.data(),
+    PreintegratedLutOptions lut_options;
+    lut_options.profile = settings.preintegrated_profile;
+    const PreintegratedLut lut = buildPreintegratedLut(lut_options);
+    // Half floats: ES 3.0 filters RGBA16F in core, and 8 bits (steps of 1/255) are as large as
+    // green's and blue's whole wrap on a 15 mm sphere (0.008 at N·L = 0).
+    const std::vector<std::uint16_t> texels = lut.toRgba16f();
+    preintegrated_lut_ = Texture2D(lut.width, lut.height, formats::kRgba16f, texels.data(),
                                    {GL_LINEAR, GL_LINEAR, GL_CLAMP_TO_EDGE}, "pre-integrated LUT");
     lut_curvature_range_ = glm::vec2(static_cast<float>(lut.min_curvature_per_mm),
                                      static_cast<float>(lut.max_curvature_per_mm));
@@ -210,6 +214,8 @@ void Renderer::prepareDraws() {
   DrawTransforms transforms;
   transforms.world_to_head = glm::translate(glm::dmat4(1.0), -head_center_);
   transforms.shadow = fitLights();
+  world_to_shadow_ = transforms.shadow.head_to_shadow * transforms.world_to_head;
+  shadow_normal_offset_m_ = kShadowNormalOffsetTexels * transforms.shadow.texel_m;
   const Camera& camera = scene_.camera;
   const glm::dvec3 eye = glm::dvec3(camera.position) - head_center_;
   const glm::dvec3 target = glm::dvec3(camera.target) - head_center_;
@@ -341,6 +347,12 @@ void Renderer::runPass(const PlannedPass& pass, bool cull, bool clear_mask_only,
       }
       irradiance_pass_->run(light_map_[0], skin_draws_, lighting_, encode_scale_, cull);
       current = {0, false};
+      if (keep_unblurred_) {
+        unblurred_light_map_ = light_map_[0].readRgbaFloat();
+        for (std::size_t i = 0; i < unblurred_light_map_.size(); ++i) {
+          if (i % 4 != 3) unblurred_light_map_[i] /= encode_scale_;
+        }
+      }
       break;
     case PassKind::kBlur: {
       BlurInputs inputs;
@@ -362,6 +374,7 @@ void Renderer::runPass(const PlannedPass& pass, bool cull, bool clear_mask_only,
         inputs.light_map_decode = 1.0f / encode_scale_;
       }
       inputs.camera_position_head = camera_position_head_;
+      inputs.diffuse_only = settings_.diffuse_only;
       if (preintegrated_lut_) {
         inputs.preintegrated_lut = &preintegrated_lut_;
         inputs.lut_curvature_range_per_mm = lut_curvature_range_;

@@ -66,6 +66,41 @@ class Renderer {
   // v = 0. Empty for the plain technique.
   std::vector<float> lightMapLinear() const;
 
+  // --- Measurement read-backs (the bench's accuracy measures; each stalls the pipeline) ---
+  // The last frame's final pass drawn once more, single-sampled, into a float target: linear
+  // RGB, 3 floats per pixel, row 0 at the top, before tone mapping and encoding (the
+  // background is the linear clear colour); `diffuse_only` leaves the specular out. Throws
+  // GlError when the context has no float colour attachments.
+  std::vector<float> finalImageLinear(bool diffuse_only) const;
+  // From the next refresh on, keep a copy of the unblurred light map (stage 0: the irradiance
+  // pass's output), read back right after the irradiance pass.
+  void keepUnblurredLightMap(bool keep) { keep_unblurred_ = keep; }
+  // That copy: linear irradiance RGBA (alpha = coverage), row 0 = v = 0; empty when none kept.
+  const std::vector<float>& unblurredLightMapLinear() const { return unblurred_light_map_; }
+  struct StretchReadback {
+    int size = 0;
+    std::vector<float> mm_per_texel_uv;  // 2 per texel: mm per texel along u and along v
+    std::vector<float> coverage;         // 1 per texel: 1 on a chart, else 0
+  };
+  // The stretch map the blur scales its discs by, decoded; empty (size 0) without one.
+  StretchReadback stretchMapDecoded() const;
+  // The kernel-size multiplier the blur applies at each light-map texel's centre (the first
+  // skin object's kernel-size map, bilinear, red · 255/128), row 0 = v = 0; empty when the
+  // blur uses the constant 1.
+  std::vector<float> kernelMultiplierPerTexel() const;
+  struct ShadowReadback {
+    int light = -1;                   // index into the scene's lights of the shadow caster
+    glm::dmat4 world_to_shadow{1.0};  // world (m) -> shadow texture coordinates (÷ w)
+    int size = 0;
+    // The lookups' offset along the surface normal before projecting (against acne): the
+    // GPU looks the shadow up at position + normal · normal_offset_m.
+    double normal_offset_m = 0.0;
+    std::vector<float> depth;             // size², row 0 = GL's bottom row, as stored
+    std::vector<float> hair_opacity_rgb;  // 3 · size², empty without hair shadows
+  };
+  // The shadow map of the last frame that rendered one; empty when the plan has none.
+  std::optional<ShadowReadback> shadowMapReadback() const;
+
   // The plan of the last frame (before the first frame: the plan at full quality).
   const FramePlan& plan() const { return plan_; }
   const TextureFormat& lightMapFormat() const { return *light_map_format_; }
@@ -180,6 +215,10 @@ class Renderer {
   glm::vec2 lut_curvature_range_{0.0f, 1.0f};
   LightMapSlot final_light_map_;  // what the final pass of the last refresh sampled
   int frame_ = 0;
+  bool keep_unblurred_ = false;
+  std::vector<float> unblurred_light_map_;  // decoded, when keep_unblurred_
+  glm::dmat4 world_to_shadow_{1.0};         // of the current lights (prepareDraws)
+  double shadow_normal_offset_m_ = 0.0;
   std::vector<std::string> warnings_;
 };
 

@@ -3,10 +3,14 @@
 // read-backs stall the pipeline; frame execution is in renderer.cpp.
 #include "render/renderer.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <memory>
 
 #include "base/image_io.hpp"
 #include "gl/program.hpp"
+#include "passes/depth_read_pass.hpp"
+#include "passes/final_pass.hpp"
 #include "passes/pass_support.hpp"
 #include "passes/texture_view_pass.hpp"
 
@@ -125,6 +129,109 @@ std::size_t Renderer::renderTargetBytes() const {
   }
   if (stretch_map_) total += stretch_map_.bytes();
   return total;
+}
+
+}  // namespace skin
+
+namespace skin {
+
+std::vector<float> Renderer::finalImageLinear(bool diffuse_only) const {
+  const TextureFormat* format = caps_.float_render_targets        ? &formats::kRgba32f
+                                : caps_.half_float_render_targets ? &formats::kRgba16f
+                                                                  : nullptr;
+  if (!format) {
+    throw GlError("linear final image: the context has no float colour attachments");
+  }
+  const RenderTarget target(settings_.width, settings_.height, *format,
+                            DepthAttachment::kRenderbuffer24, "final image (linear)");
+  FinalInputs inputs;
+  if (plan_.light_map_size > 0) {
+    inputs.light_map = &slotTarget(final_light_map_).texture();
+    inputs.light_map_decode = 1.0f / encode_scale_;
+  }
+  inputs.camera_position_head = camera_position_head_;
+  inputs.diffuse_only = diffuse_only;
+  inputs.linear_output = true;
+  if (preintegrated_lut_) {
+    inputs.preintegrated_lut = &preintegrated_lut_;
+    inputs.lut_curvature_range_per_mm = lut_curvature_range_;
+  }
+  final_pass_->run(target, all_draws_, lighting_, inputs);
+  const std::vector<float> rgba = target.readRgbaFloat();
+  const int w = settings_.width, h = settings_.height;
+  std::vector<float> rgb(static_cast<std::size_t>(w) * h * 3);
+  for (int row = 0; row < h; ++row) {
+    const std::size_t src_row = static_cast<std::size_t>(h - 1 - row) * w;  // GL is bottom-up
+    for (int x = 0; x < w; ++x) {
+      for (int c = 0; c < 3; ++c) {
+        rgb[(static_cast<std::size_t>(row) * w + x) * 3 + c] = rgba[(src_row + x) * 4 + c];
+      }
+    }
+  }
+  return rgb;
+}
+
+Renderer::StretchReadback Renderer::stretchMapDecoded() const {
+  StretchReadback result;
+  if (!stretch_map_) return result;
+  result.size = stretch_map_.width();
+  const std::vector<float> encoded = stretch_map_.readRgbaFloat();
+  const std::size_t texels = encoded.size() / 4;
+  result.mm_per_texel_uv.resize(2 * texels);
+  result.coverage.resize(texels);
+  for (std::size_t i = 0; i < texels; ++i) {
+    // As poisson_blur.frag decodes it: exp2(encoded · 20 − 10) mm per texel.
+    for (int k = 0; k < 2; ++k) {
+      result.mm_per_texel_uv[2 * i + k] = std::exp2(encoded[4 * i + k] * 20.0f - 10.0f);
+    }
+    result.coverage[i] = encoded[4 * i + 3] >= 0.5f ? 1.0f : 0.0f;
+  }
+  return result;
+}
+
+std::vector<float> Renderer::kernelMultiplierPerTexel() const {
+  if (plan_.light_map_size == 0 || !gpu_scene_.kernelSizeMap()) return {};
+  // The map the GPU uploaded: the first skin object's (GpuScene picks the same one).
+  const Image* map = nullptr;
+  for (const SceneObject& object : scene_.objects) {
+    if (object.role == MeshRole::kSkin && object.material.kernel_size_map) {
+      map = &*object.material.kernel_size_map;
+      break;
+    }
+  }
+  if (!map || map->empty()) return {};
+  const int size = plan_.light_map_size;
+  std::vector<float> multiplier(static_cast<std::size_t>(size) * size);
+  // GL_LINEAR with CLAMP_TO_EDGE at each light-map texel's centre, as the blur samples it.
+  const auto red = [&](int x, int y) {
+    x = std::clamp(x, 0, map->width - 1);
+    y = std::clamp(y, 0, map->height - 1);
+    return map->at(x, y, 0) / 255.0;
+  };
+  for (int y = 0; y < size; ++y) {
+    for (int x = 0; x < size; ++x) {
+      const double fx = (x + 0.5) / size * map->width - 0.5;
+      const double fy = (y + 0.5) / size * map->height - 0.5;
+      const int x0 = static_cast<int>(std::floor(fx)), y0 = static_cast<int>(std::floor(fy));
+      const double ax = fx - x0, ay = fy - y0;
+      const double r = (1 - ay) * ((1 - ax) * red(x0, y0) + ax * red(x0 + 1, y0)) +
+                       ay * ((1 - ax) * red(x0, y0 + 1) + ax * red(x0 + 1, y0 + 1));
+      multiplier[static_cast<std::size_t>(y) * size + x] = static_cast<float>(r * 255.0 / 128.0);
+    }
+  }
+  return multiplier;
+}
+
+std::optional<Renderer::ShadowReadback> Renderer::shadowMapReadback() const {
+  if (!shadow_map_ || lighting_.shadow_light < 0) return std::nullopt;
+  ShadowReadback result;
+  result.light = lighting_.shadow_light;
+  result.world_to_shadow = world_to_shadow_;
+  result.size = shadow_map_.size();
+  result.normal_offset_m = shadow_normal_offset_m_;
+  result.depth = DepthReadPass().read(shadow_map_);
+  result.hair_opacity_rgb = DepthReadPass::readHairOpacity(shadow_map_);
+  return result;
 }
 
 }  // namespace skin

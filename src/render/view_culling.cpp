@@ -97,7 +97,7 @@ std::vector<char> thinVertices(const Mesh& mesh, const Image* kernel_size_map) {
     if (!std::isfinite(uv[v].x) || !std::isfinite(uv[v].y)) continue;
     const int x = std::clamp(static_cast<int>(uv[v].x * map.width), 0, map.width - 1);
     const int y = std::clamp(static_cast<int>(uv[v].y * map.height), 0, map.height - 1);
-    thin[v] = map.at(x, y, 0) / 128.0f >= kThinKernelMultiplier;
+    thin[v] = map.at(x, y, 0) / 128.0f >= kThinSkinKernelMultiplier;
   }
   return thin;
 }

@@ -70,13 +70,12 @@ class FacingTriangleSelector {
   std::vector<std::uint32_t> indices_;
 };
 
-// Thin, translucent skin (ears, where the kernel-size map is near 2x) is never culled: its blur
-// support wraps round a rim a millimetre or two in radius, so within the blur radius the normal
-// turns further than any angle margin allows, and the visible side would lose the light that
-// scatters in from the other. Texels at or above this multiplier keep their place in the mask.
-constexpr float kThinKernelMultiplier = 1.75f;
+// Thin, translucent skin (ears; kThinSkinKernelMultiplier in scene/scene.hpp) is never culled:
+// its blur support wraps round a rim a millimetre or two in radius, so within the blur radius
+// the normal turns further than any angle margin allows, and the visible side would lose the
+// light that scatters in from the other. Its texels keep their place in the mask.
 // Per vertex of `mesh`: 1 where the 8-bit kernel-size map (128 = 1x) at the vertex's light-map
-// UV is at least kThinKernelMultiplier. Empty when there is no map.
+// UV is at least kThinSkinKernelMultiplier. Empty when there is no map.
 std::vector<char> thinVertices(const Mesh& mesh, const Image* kernel_size_map);
 // The triangles (index triples) with a thin vertex: the cull pass keeps all their texels.
 std::vector<std::uint32_t> thinTriangles(const Mesh& mesh, const std::vector<char>& thin);
