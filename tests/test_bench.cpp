@@ -7,13 +7,12 @@
 
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <set>
 #include <sstream>
 
-#include "bench/bench_plot.hpp"
 #include "bench/bench_report.hpp"
 #include "bench/bench_sweep.hpp"
-#include "bench/plot_canvas.hpp"
 #include "config/board_catalog.hpp"
 #include "gl_test_env.hpp"
 #include "scene/default_head.hpp"
@@ -148,52 +147,6 @@ TEST(BenchSweep, AnchorsOnTheRichestPresetWhenThereIsNoHigh) {
   }
 }
 
-// --- The picture --------------------------------------------------------------------------
-
-// A diagonal of slope 1/2 from (1, 1) to (9, 5): Bresenham sets exactly one pixel per column,
-// both ends included, each within half a pixel of the true line; nothing else changes.
-TEST(PlotCanvas, LineSetsOnePixelPerColumnBetweenItsEnds) {
-  PlotCanvas canvas(12, 8, {255, 255, 255});
-  canvas.line(1, 1, 9, 5, {0, 0, 0});
-  int set = 0;
-  for (int y = 0; y < 8; ++y) {
-    for (int x = 0; x < 12; ++x) {
-      if (canvas.pixel(x, y).r != 0) continue;
-      ++set;
-      EXPECT_GE(x, 1);
-      EXPECT_LE(x, 9);
-      EXPECT_LE(std::abs(y - (1.0 + (x - 1) * 0.5)), 0.5) << x << "," << y;
-    }
-  }
-  EXPECT_EQ(set, 9);
-  EXPECT_EQ(canvas.pixel(1, 1).r, 0);
-  EXPECT_EQ(canvas.pixel(9, 5).r, 0);
-}
-
-TEST(PlotCanvas, EveryGlyphIsFiveBySevenAndTextLandsWhereAsked) {
-  for (char c = '!'; c <= 'Z'; ++c) {
-    const char* const* rows = bitmapGlyph(c);
-    if (!rows) continue;
-    for (int r = 0; r < 7; ++r) {
-      ASSERT_EQ(std::string(rows[r]).size(), 5u) << c;
-      ASSERT_EQ(std::string(rows[r]).find_first_not_of(".#"), std::string::npos) << c;
-    }
-  }
-  for (char c : std::string("ABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789.,:-+()/%=_#"))
-    EXPECT_NE(bitmapGlyph(c), nullptr) << c;
-  EXPECT_EQ(bitmapGlyph('a'), bitmapGlyph('A'));
-
-  PlotCanvas canvas(40, 20, {255, 255, 255});
-  canvas.text(2, 3, "I", {0, 0, 0}, 1);
-  // "I" is .###. on its top row: pixels 3..5 of row 3 set, 2 and 6 clear.
-  EXPECT_EQ(canvas.pixel(2, 3).r, 255);
-  EXPECT_EQ(canvas.pixel(3, 3).r, 0);
-  EXPECT_EQ(canvas.pixel(5, 3).r, 0);
-  EXPECT_EQ(canvas.pixel(6, 3).r, 255);
-  EXPECT_EQ(canvas.pixel(4, 6).r, 0);  // the stem
-  EXPECT_EQ(canvas.pixel(3, 6).r, 255);
-}
-
 // --- A quick run on the live context ------------------------------------------------------
 
 class BenchRun : public test::GlTest {};
@@ -241,8 +194,16 @@ TEST_F(BenchRun, QuickRunGivesFiniteRowsForEveryConfiguration) {
     EXPECT_TRUE(std::isfinite(r.time_ratio));
     EXPECT_TRUE(std::isfinite(r.errors.rmse));
     EXPECT_GT(r.errors.psnr_db, 10.0);  // a head, not noise, against the reference
-    EXPECT_GE(r.errors.ssim, 0.0);
-    EXPECT_LE(r.errors.ssim, 1.0);
+    // The whole-picture MSE is the mean of the channels': no channel is more than 3x (4.77 dB)
+    // worse, and some channel is at least as bad.
+    double worst_channel_db = std::numeric_limits<double>::infinity();
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_GE(r.errors.ssim_channel[c], 0.0) << c;
+      EXPECT_LE(r.errors.ssim_channel[c], 1.0) << c;
+      EXPECT_GE(r.errors.psnr_channel_db[c], r.errors.psnr_db - 10.0 * std::log10(3.0) - 1e-9);
+      worst_channel_db = std::min(worst_channel_db, r.errors.psnr_channel_db[c]);
+    }
+    EXPECT_LE(worst_channel_db, r.errors.psnr_db + 1e-9);
     EXPECT_EQ(r.errors.pixels, report.head_pixels);
     EXPECT_FALSE(r.passes.empty());
     for (const PassMedian& p : r.passes) EXPECT_TRUE(std::isfinite(p.ms)) << p.pass;
@@ -280,16 +241,6 @@ TEST_F(BenchRun, QuickRunGivesFiniteRowsForEveryConfiguration) {
   std::ostringstream table;
   printBenchTable(table, report);
   EXPECT_NE(table.str().find("high"), std::string::npos);
-  const PlotCanvas plot = drawBenchPlot(report);
-  EXPECT_EQ(plot.width(), 1000);
-  int coloured = 0;
-  for (int y = 0; y < plot.height(); ++y) {
-    for (int x = 0; x < plot.width(); ++x) {
-      const Rgb p = plot.pixel(x, y);
-      coloured += p.r != p.g || p.g != p.b;
-    }
-  }
-  EXPECT_GT(coloured, 200) << "the dots and the front are drawn";
 }
 
 }  // namespace

@@ -1,6 +1,11 @@
 #include "app/bench_command.hpp"
 
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
 #include <unistd.h>
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -8,7 +13,6 @@
 #include <vector>
 
 #include "app/cli_common.hpp"
-#include "bench/bench_plot.hpp"
 #include "bench/bench_report.hpp"
 
 namespace skin {
@@ -51,8 +55,24 @@ class ProgressBar {
 
 using OutputFiles = std::vector<std::pair<const char*, std::string>>;  // option, path
 
+// The JSON the plot is drawn from: --json's file, or FILE.json beside --plot FILE.png.
+std::string plotJsonPath(const BenchCommandOptions& options) {
+  if (!options.json.empty()) return options.json;
+  const std::string json = std::filesystem::path(options.plot).replace_extension(".json").string();
+  return json == options.plot ? options.plot + ".json" : json;  // --plot x.json: not over itself
+}
+
+std::string plotSvgPath(const std::string& png) {
+  return std::filesystem::path(png).replace_extension(".svg").string();
+}
+
 OutputFiles outputFilesOf(const BenchCommandOptions& options) {
-  return {{"--csv", options.csv}, {"--json", options.json}, {"--plot", options.plot}};
+  OutputFiles files = {{"--csv", options.csv}, {"--json", options.json}, {"--plot", options.plot}};
+  if (!options.plot.empty()) {
+    files.emplace_back("--plot", plotJsonPath(options));
+    files.emplace_back("--plot", plotSvgPath(options.plot));
+  }
+  return files;
 }
 
 // Fails on unwritable outputs before the sweep, not after it.
@@ -73,15 +93,88 @@ void writeText(const std::string& option, const std::string& path, const std::st
   if (!out) throw BadOption(option + " " + path + ": cannot write");
 }
 
+// scripts/plot_bench.py: beside the executable's folder (a build folder inside the source tree,
+// or an install's share/skin-es), else in the source tree this file was compiled from.
+std::string findPlotScript() {
+  namespace fs = std::filesystem;
+  std::vector<fs::path> candidates;
+  std::error_code error;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", error);
+  if (!error) {
+    candidates.push_back(exe.parent_path().parent_path() / "scripts" / "plot_bench.py");
+    candidates.push_back(exe.parent_path().parent_path() / "share" / "skin-es" / "plot_bench.py");
+  }
+  // __FILE__ is src/app/bench_command.cpp, as the build named it (CMake passes full paths).
+  candidates.push_back(fs::path(__FILE__).parent_path().parent_path().parent_path() / "scripts" /
+                       "plot_bench.py");
+  for (const fs::path& p : candidates) {
+    if (fs::is_regular_file(p, error)) return p.string();
+  }
+  return {};
+}
+
+// Runs `argv` and returns its exit status; -1 when it could not start (errno in *spawn_error).
+int runProgram(const std::vector<std::string>& argv, bool quiet, int* spawn_error) {
+  std::vector<char*> args;
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  if (quiet) {
+    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+    posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
+  }
+  pid_t pid = 0;
+  const int started = posix_spawnp(&pid, args[0], &actions, nullptr, args.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (started != 0) {
+    *spawn_error = started;
+    return -1;
+  }
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+// The picture is drawn by matplotlib (scripts/plot_bench.py). It is a convenience: when Python,
+// matplotlib or the script is missing, or the script fails, one line says how to draw it by hand
+// and the bench still succeeds.
+void drawPlot(const std::string& json, const std::string& png) {
+  const std::string by_hand =
+      "python3 scripts/plot_bench.py " + json + " " + png + " (needs python3-matplotlib)";
+  const std::string script = findPlotScript();
+  if (script.empty()) {
+    std::cerr << "skinrender: --plot: scripts/plot_bench.py not found; draw the picture with "
+              << by_hand << "\n";
+    return;
+  }
+  // Debian's python3 has python3-matplotlib; a python3 earlier on PATH (pyenv, venv) may not.
+  const std::string python = access("/usr/bin/python3", X_OK) == 0 ? "/usr/bin/python3" : "python3";
+  int spawn_error = 0;
+  if (runProgram({python, "-c", "import matplotlib"}, /*quiet=*/true, &spawn_error) != 0) {
+    std::cerr << "skinrender: --plot: " << python
+              << (spawn_error ? std::string(": ") + std::strerror(spawn_error)
+                              : std::string(" has no matplotlib"))
+              << "; draw the picture with " << by_hand << "\n";
+    return;
+  }
+  const int status = runProgram({python, script, json, png}, /*quiet=*/false, &spawn_error);
+  if (status != 0) {
+    std::cerr << "skinrender: --plot: " << script << " exited with " << status
+              << "; the JSON is in " << json << "\n";
+    return;
+  }
+  std::cerr << "skinrender: wrote " << png << " and " << plotSvgPath(png) << "\n";
+}
+
 void writeOutputs(const BenchCommandOptions& options, const BenchReport& report) {
   if (!options.csv.empty()) writeText("--csv", options.csv, benchCsv(report));
   if (!options.json.empty()) writeText("--json", options.json, benchJson(report));
   if (!options.plot.empty()) {
-    try {
-      writeBenchPlot(options.plot, report);
-    } catch (const std::runtime_error& e) {
-      throw BadOption(std::string("--plot: ") + e.what());
-    }
+    const std::string json = plotJsonPath(options);
+    if (options.json.empty()) writeText("--plot", json, benchJson(report));
+    drawPlot(json, options.plot);
   }
 }
 
@@ -151,7 +244,9 @@ void addBenchOptions(CLI::App& command, BenchCommandOptions* o) {
                      "Write the run as JSON: GL_RENDERER, options, every row with per-pass "
                      "medians, the fetch-rate ratios and the Pareto front");
   command.add_option("--plot", o->plot,
-                     "Write the trade picture (frame time vs PSNR, Pareto front) as PNG");
+                     "Draw the trade picture (frame time vs red scattering error with the Pareto "
+                     "front, and vs PSNR) as FILE.png and FILE.svg with scripts/plot_bench.py "
+                     "(matplotlib); its JSON is --json's file, else FILE.json");
 }
 
 int runBenchCommand(const BenchCommandOptions& options) {

@@ -1,6 +1,6 @@
 // `skinrender bench`: the speed/accuracy sweep (src/bench/) on a headless context, with a
-// progress bar on stderr, the summary on stdout, and CSV, JSON and a PNG trade picture on
-// request.
+// progress bar on stderr, the summary on stdout, and CSV, JSON and the trade picture (PNG and
+// SVG by scripts/plot_bench.py with matplotlib) on request.
 #pragma once
 
 #include <optional>

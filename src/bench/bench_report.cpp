@@ -2,6 +2,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -33,6 +35,37 @@ double blurTotalMs(const BenchRow& row) {
   return total;
 }
 
+// The per-channel measures, one CSV column per channel (NAME_r, NAME_g, NAME_b) and one [r, g, b]
+// array in JSON, in this order. SSIM and PSNR per channel come from ImageErrors.
+constexpr const char* kChannelColumns[] = {"psnr_db",
+                                           "ssim",
+                                           "scatter_error",
+                                           "scatter_denominator",
+                                           "scatter_error_sheet",
+                                           "blur_error",
+                                           "edge_error",
+                                           "edge_error_texture",
+                                           "edge_width_mm",
+                                           "edge_width_texture_mm"};
+
+std::string channelHeader(const std::string& name) {
+  // psnr_db → psnr_r_db: the unit stays last.
+  const std::size_t unit = name.rfind("_db") == name.size() - 3 ? name.size() - 3 : name.size();
+  std::string header;
+  for (const char* channel : {"_r", "_g", "_b"}) {
+    if (!header.empty()) header += ',';
+    header += name.substr(0, unit) + channel + name.substr(unit);
+  }
+  return header;
+}
+
+std::array<const ChannelValues*, 10> channelValuesOf(const BenchRow& r) {
+  return {
+      &r.errors.psnr_channel_db, &r.errors.ssim_channel,  &r.scatter_error, &r.scatter_denominator,
+      &r.scatter_error_sheet,    &r.blur_error,           &r.edge_error,    &r.edge_error_texture,
+      &r.edge_width_mm,          &r.edge_width_texture_mm};
+}
+
 }  // namespace
 
 std::string formatNumber(double v, int digits) {
@@ -44,27 +77,40 @@ std::string formatNumber(double v, int digits) {
 }
 
 void printBenchTable(std::ostream& out, const BenchReport& report) {
-  char line[512];
+  // The scattering columns are red's: red scatters widest, so it is where the techniques
+  // differ (green's and blue's are in the CSV and JSON). RMSE, max error, SSIM and the copy
+  // time are there too; the table keeps what a trade decision reads.
+  // Labels and axes as wide as the longest ("preintegrated radial"), at least 14.
+  int label_width = 14, axis_width = 14;
+  for (const BenchRow& r : report.rows) {
+    label_width = std::max(label_width, static_cast<int>(r.config.label.size()));
+    axis_width = std::max(axis_width, static_cast<int>(r.config.axis.size()));
+  }
+  char line[640];
   const std::string ratio = "x_" + report.anchor;
-  std::snprintf(
-      line, sizeof(line), "%-14s %-14s %5s %-7s %2s %4s %4s %9s %7s %7s %6s %4s %6s %8s %6s %s\n",
-      "config", "axis", "lmap", "format", "K", "taps", "msaa", "frame_ms",
-      ratio.substr(0, 7).c_str(), "PSNR_dB", "RMSE", "max", "SSIM", "copy_ms", "fetch", "front");
+  std::snprintf(line, sizeof(line),
+                "%-*s %-*s %5s %-7s %2s %4s %4s %9s %7s %7s %7s %7s %8s %7s %7s %6s %s\n",
+                label_width, "config", axis_width, "axis", "lmap", "format", "K", "taps", "msaa",
+                "frame_ms", ratio.substr(0, 7).c_str(), "PSNR_dB", "scat_r", "sheet_r", "scat_den",
+                "blur%_r", "edge%_r", "fetch", "front");
   out << line;
   for (const BenchRow& r : report.rows) {
     if (!r.ok()) {
-      std::snprintf(line, sizeof(line), "%-14s %-14s failed: %s\n", r.config.label.c_str(),
-                    r.config.axis.c_str(), r.error.c_str());
+      std::snprintf(line, sizeof(line), "%-*s %-*s failed: %s\n", label_width,
+                    r.config.label.c_str(), axis_width, r.config.axis.c_str(), r.error.c_str());
       out << line;
       continue;
     }
     std::snprintf(
-        line, sizeof(line), "%-14s %-14s %5d %-7s %2d %4d %4d %9s %7s %7s %6s %4s %6s %8s %6s %s\n",
-        r.config.label.c_str(), r.config.axis.c_str(), r.light_map_size, r.light_map_format.c_str(),
-        r.blur_passes, r.taps_per_pass, r.msaa_samples, formatNumber(r.frame_ms, 2).c_str(),
-        formatNumber(r.time_ratio, 3).c_str(), formatNumber(r.errors.psnr_db, 2).c_str(),
-        formatNumber(r.errors.rmse, 2).c_str(), formatNumber(r.errors.max_abs_error, 0).c_str(),
-        formatNumber(r.errors.ssim, 4).c_str(), formatNumber(r.copy_ms, 3).c_str(),
+        line, sizeof(line),
+        "%-*s %-*s %5d %-7s %2d %4d %4d %9s %7s %7s %7s %7s %8s %7s %7s %6s %s\n", label_width,
+        r.config.label.c_str(), axis_width, r.config.axis.c_str(), r.light_map_size,
+        r.light_map_format.c_str(), r.blur_passes, r.taps_per_pass, r.msaa_samples,
+        formatNumber(r.frame_ms, 2).c_str(), formatNumber(r.time_ratio, 3).c_str(),
+        formatNumber(r.errors.psnr_db, 2).c_str(), formatNumber(r.scatter_error[0], 3).c_str(),
+        formatNumber(r.scatter_error_sheet[0], 3).c_str(),
+        formatNumber(r.scatter_denominator[0], 5).c_str(),
+        formatNumber(100.0 * r.blur_error[0], 2).c_str(), formatNumber(r.edge_error[0], 2).c_str(),
         formatNumber(medianOf(r.fetch_ratios), 2).c_str(), r.on_front ? "*" : "");
     out << line;
   }
@@ -77,7 +123,9 @@ std::string benchCsv(const BenchReport& report) {
       << report.anchor
       << ",psnr_db,rmse,max_abs_error,ssim,head_pixels,shadow_ms,irradiance_ms,blur_ms,"
          "final_ms,copy_ms,copy_cpu_finish_ms,covered_fraction,fetch_ratios,render_target_bytes,on_"
-         "front,error,msaa_samples,chart_fill\n";
+         "front,error,msaa_samples,chart_fill";
+  for (const char* name : kChannelColumns) out << ',' << channelHeader(name);
+  out << ",scatter_error_mean\n";
   for (const BenchRow& r : report.rows) {
     std::string error = r.error;
     for (char& c : error) {
@@ -95,7 +143,11 @@ std::string benchCsv(const BenchReport& report) {
         << ',' << formatNumber(r.copy_ms, 4) << ',' << formatNumber(r.copy_cpu_ms, 4) << ','
         << formatNumber(r.covered_fraction, 4) << ",\"" << joinRatios(r.fetch_ratios, ";") << "\","
         << r.render_target_bytes << ',' << (r.on_front ? 1 : 0) << ",\"" << error << "\","
-        << r.msaa_samples << ',' << formatNumber(r.chart_fill, 4) << "\n";
+        << r.msaa_samples << ',' << formatNumber(r.chart_fill, 4);
+    for (const ChannelValues* values : channelValuesOf(r)) {
+      for (double v : *values) out << ',' << formatNumber(v, 6);
+    }
+    out << ',' << formatNumber(r.scatter_error_mean, 6) << "\n";
   }
   return out.str();
 }
@@ -105,6 +157,9 @@ std::string benchJson(const BenchReport& report) {
     if (std::isnan(v)) return nullptr;
     if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
     return v;
+  };
+  auto rgb = [&](const ChannelValues& values) {
+    return nlohmann::json::array({num(values[0]), num(values[1]), num(values[2])});
   };
   nlohmann::json rows = nlohmann::json::array();
   nlohmann::json front = nlohmann::json::array();
@@ -136,12 +191,24 @@ std::string benchJson(const BenchReport& report) {
         {"median_cpu_ms", num(r.cpu_ms)},
         {"time_ratio_vs_anchor", num(r.time_ratio)},
         {"median_pass_ms", passes},
-        {"errors",
-         {{"psnr_db", num(r.errors.psnr_db)},
-          {"rmse", num(r.errors.rmse)},
-          {"max_abs_error", num(r.errors.max_abs_error)},
-          {"ssim", num(r.errors.ssim)},
-          {"pixels", r.errors.pixels}}},
+        // Against the ray-cast reference over the head's pixels, 8-bit sRGB: the whole picture.
+        {"psnr_db", num(r.errors.psnr_db)},
+        {"psnr_channel_db", rgb(r.errors.psnr_channel_db)},
+        {"ssim", rgb(r.errors.ssim_channel)},
+        {"ssim_mean", num(r.errors.ssim)},
+        {"rmse", num(r.errors.rmse)},
+        {"max_abs_error", num(r.errors.max_abs_error)},
+        {"pixels", r.errors.pixels},
+        // Scattering alone, per channel (bench_sweep.hpp says how each is measured).
+        {"scatter_error", rgb(r.scatter_error)},
+        {"scatter_denominator", rgb(r.scatter_denominator)},
+        {"scatter_error_sheet", rgb(r.scatter_error_sheet)},
+        {"scatter_error_mean", num(r.scatter_error_mean)},
+        {"blur_error", rgb(r.blur_error)},
+        {"edge_error", rgb(r.edge_error)},
+        {"edge_error_texture", rgb(r.edge_error_texture)},
+        {"edge_width_mm", rgb(r.edge_width_mm)},
+        {"edge_width_texture_mm", rgb(r.edge_width_texture_mm)},
         {"copy_1tap_ms", num(r.copy_ms)},
         {"copy_1tap_cpu_finish_ms", num(r.copy_cpu_ms)},
         {"fetch_ratios", ratios},
@@ -169,6 +236,8 @@ std::string benchJson(const BenchReport& report) {
         {"compute_seconds", report.reference_compute_s},
         {"from_cache", report.reference_from_cache},
         {"head_pixels", report.head_pixels}}},
+      {"edge_width_model_mm", rgb(report.edge_width_model_mm)},
+      {"reference_edge_error", rgb(report.reference_edge_error)},
       {"anchor_remeasured_at_end_ms", num(report.anchor_end_ms)},
       {"notes", report.notes},
       {"pareto_front", front},
@@ -188,8 +257,21 @@ void printBenchSummary(std::ostream& out, const BenchReport& report) {
       << formatNumber(report.reference_compute_s, 1) << " s to compute)\n";
   printBenchTable(out, report);
   out << "x_" << report.anchor << ": frame time / " << report.anchor
-      << "'s, same run; fetch: median over blur passes of pass time / (taps x 1-tap "
-         "copy time); *: on the Pareto front of (frame time, PSNR)\n";
+      << "'s, same run; scat_r: red scattering error (0 exact, 1 no better than none) and "
+         "sheet_r the same without the thin skin (ears), scat_den its denominator (RMS linear "
+         "radiance); blur%_r: red texture-space blur error; "
+         "edge%_r: red edge error on builtin:slab, % of the step; fetch: median over blur "
+         "passes of pass time / (taps x 1-tap copy time); *: on the Pareto front of (frame "
+         "time, red scattering error); -: not measured\n";
+  const ChannelValues& model = report.edge_width_model_mm;
+  if (!std::isnan(model[0])) {
+    out << "edge response E(x): 10-90% width r/g/b " << formatNumber(model[0], 3) << "/"
+        << formatNumber(model[1], 3) << "/" << formatNumber(model[2], 3)
+        << " mm; the CPU reference deviates from it by "
+        << formatNumber(report.reference_edge_error[0], 2) << "/"
+        << formatNumber(report.reference_edge_error[1], 2) << "/"
+        << formatNumber(report.reference_edge_error[2], 2) << "% of the step\n";
+  }
   if (report.anchor_row >= 0) {
     const double first = report.rows[report.anchor_row].frame_ms;
     out << report.anchor

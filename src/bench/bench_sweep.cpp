@@ -1,5 +1,7 @@
 #include "bench/bench_sweep.hpp"
 
+#include "bench/bench_scatter.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -145,7 +147,8 @@ void resolveOptions(const BoardConfig& board, BenchOptions* o) {
 // One configuration: its frames, the per-pass medians, the error against the reference and the
 // fetch-rate yardstick. Throws what the GPU throws (GlError, e.g. GL_OUT_OF_MEMORY).
 void measureRow(const GlCapabilities& caps, const Scene& scene, const ReferenceImage& reference,
-                const BenchOptions& options, BenchRow* row, BenchReport* report) {
+                const BenchOptions& options, AccuracyProbe* probe, BenchRow* row,
+                BenchReport* report) {
   Renderer renderer(caps, scene, row->config.settings);
   if (report->timing_method.empty()) report->timing_method = renderer.timingMethod();
   const Measured m = measureFrames(renderer, options.warmup, options.frames);
@@ -193,6 +196,15 @@ void measureRow(const GlCapabilities& caps, const Scene& scene, const ReferenceI
   if (row->taps_per_pass == 0 && row->blur_passes > 0) {
     row->taps_per_pass = row->config.settings.poisson_taps + 1;
   }
+  // After the timings: the measures below read back and redraw.
+  if (probe) {
+    try {
+      probe->measureHead(renderer, row->config.settings, row);
+      probe->measureSlab(row->config.settings, row);
+    } catch (const std::runtime_error& e) {  // the timings stand; the measures say why not
+      report->notes.push_back(row->config.label + ": accuracy measures failed: " + e.what());
+    }
+  }
 }
 
 }  // namespace
@@ -232,6 +244,11 @@ std::vector<BenchConfig> designSweep(const BoardConfig& board, const GlCapabilit
     BenchConfig preintegrated{"preintegrated", "technique", anchor};
     preintegrated.settings.technique = Technique::kPreintegrated;
     configs.push_back(preintegrated);
+    // The first LUT, the 2-D profile on the ring, beside the line-integrated one it was
+    // replaced by: what the change bought.
+    BenchConfig radial{"preintegrated radial", "technique", preintegrated.settings};
+    radial.settings.preintegrated_profile = PreintegratedProfile::kRadial;
+    configs.push_back(radial);
   }
   const int max_light_map =
       std::min(caps.max_texture_size > 0 ? caps.max_texture_size : 16384,
@@ -299,7 +316,7 @@ std::vector<BenchConfig> designSweep(const BoardConfig& board, const GlCapabilit
 
 std::vector<bool> paretoFront(const std::vector<TradePoint>& points) {
   auto usable = [](const TradePoint& p) {
-    return std::isfinite(p.time_ms) && !std::isnan(p.psnr_db);
+    return std::isfinite(p.time_ms) && !std::isnan(p.accuracy);
   };
   std::vector<bool> front(points.size(), false);
   for (std::size_t i = 0; i < points.size(); ++i) {
@@ -309,8 +326,8 @@ std::vector<bool> paretoFront(const std::vector<TradePoint>& points) {
       if (j == i || !usable(points[j])) continue;
       const TradePoint& a = points[j];
       const TradePoint& b = points[i];
-      dominated = a.time_ms <= b.time_ms && a.psnr_db >= b.psnr_db &&
-                  (a.time_ms < b.time_ms || a.psnr_db > b.psnr_db);
+      dominated = a.time_ms <= b.time_ms && a.accuracy >= b.accuracy &&
+                  (a.time_ms < b.time_ms || a.accuracy > b.accuracy);
     }
     front[i] = !dominated;
   }
@@ -359,6 +376,17 @@ BenchReport runBench(const GlCapabilities& caps, const Scene& scene, const Board
                ? "loaded from " + reference.cache_path
                : "computed in " + std::to_string(reference.compute_seconds) + " s"));
 
+  // The scattering measures' own truths: per shadow configuration the reference on the GPU's
+  // visibility with and without scattering (computed on first use), and builtin:slab's edge.
+  AccuracyProbeOptions probe_options;
+  probe_options.width = options.width;
+  probe_options.height = options.height;
+  probe_options.reference_spacing_mm = options.reference_spacing_mm;
+  probe_options.cache_dir = options.cache_dir;
+  probe_options.use_cache = options.use_cache;
+  AccuracyProbe probe(caps, scene, probe_options, message);
+  probe.measureReferenceEdge(&report);
+
   for (std::size_t i = 0; i < configs.size(); ++i) {
     const BenchConfig& config = configs[i];
     const int total = static_cast<int>(configs.size());
@@ -366,7 +394,7 @@ BenchReport runBench(const GlCapabilities& caps, const Scene& scene, const Board
     BenchRow row;
     row.config = config;
     try {
-      measureRow(caps, scene, reference, options, &row, &report);
+      measureRow(caps, scene, reference, options, &probe, &row, &report);
     } catch (const std::runtime_error& e) {  // GlError (e.g. GL_OUT_OF_MEMORY) and the like
       row.error = e.what();
       message(config.label + ": " + row.error);
@@ -396,7 +424,7 @@ BenchReport runBench(const GlCapabilities& caps, const Scene& scene, const Board
   }
   std::vector<TradePoint> points;
   for (const BenchRow& row : report.rows) {
-    points.push_back(row.ok() ? TradePoint{row.frame_ms, row.errors.psnr_db}
+    points.push_back(row.ok() ? TradePoint{row.frame_ms, -row.scatter_error[0]}
                               : TradePoint{kNaN, kNaN});
   }
   const std::vector<bool> front = paretoFront(points);

@@ -9,8 +9,10 @@
 // and one-factor rows already show what each setting costs and buys.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -41,6 +43,13 @@ struct BenchOptions {
   bool use_cache = true;
 };
 
+// One value per colour channel, r, g, b; NaN where a row has no such measure.
+using ChannelValues = std::array<double, 3>;
+inline ChannelValues noChannelValues() {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  return {nan, nan, nan};
+}
+
 struct PassMedian {
   std::string pass;  // "shadow", "irradiance", "blur#0", "blur#1", ..., "final"
   double ms = 0.0;
@@ -57,6 +66,27 @@ struct BenchRow {
   double cpu_ms = 0.0;                    // median wall time of renderFrame
   std::vector<PassMedian> passes;         // in execution order
   ImageErrors errors;                     // final image against the reference, head pixels
+  // Scattering measures, per channel (see bench_scatter.hpp for how each is computed):
+  // scatter_error: ‖(gpu − gpu_plain) − (ref_v − ref_v,noscatter)‖₂ / ‖ref_v − ref_v,noscatter‖₂
+  //   over the head's skin pixels of diffuse-only linear images, ref_v on the GPU's visibility;
+  // scatter_denominator: RMS over those pixels of ref_v − ref_v,noscatter (linear radiance);
+  // blur_error: relative L2 over chart texels of the GPU's combined light map against the
+  //   profile applied on the CPU to the GPU's own unblurred light map;
+  // edge_*: on builtin:slab, the largest deviation from the closed-form edge response (in % of
+  //   the step, outside ±0.25 mm of the fitted edge) and the 10–90% widths, at screen and at
+  //   light-map resolution.
+  ChannelValues scatter_error = noChannelValues();
+  ChannelValues scatter_denominator = noChannelValues();
+  double scatter_error_mean = std::numeric_limits<double>::quiet_NaN();  // √Σnum² / √Σden²
+  // The same over the skin that is not thin (the reference's kMaskSkin pixels): the ears are
+  // left out, where the reference's profile reaches through the flap from its other side and
+  // a blur over one surface cannot follow.
+  ChannelValues scatter_error_sheet = noChannelValues();
+  ChannelValues blur_error = noChannelValues();
+  ChannelValues edge_error = noChannelValues();
+  ChannelValues edge_error_texture = noChannelValues();
+  ChannelValues edge_width_mm = noChannelValues();
+  ChannelValues edge_width_texture_mm = noChannelValues();
   // The fetch-rate yardstick, over a copy of this row's light map in its format: the median of
   // a 1-tap pass, and each blur pass's time / (taps_per_pass × copy_ms). NaN without a light map.
   double copy_ms = 0.0;
@@ -67,7 +97,7 @@ struct BenchRow {
   int msaa_samples = 1;     // samples per pixel of the final pass, as allocated
   std::size_t render_target_bytes = 0;
   double time_ratio = 0.0;  // frame_ms / the anchor's frame_ms, same run
-  bool on_front = false;    // on the Pareto front of (frame_ms, PSNR)
+  bool on_front = false;    // on the Pareto front of (frame_ms, red scatter_error)
   bool ok() const { return error.empty(); }
 };
 
@@ -87,6 +117,10 @@ struct BenchReport {
   double reference_compute_s = 0.0;
   bool reference_from_cache = false;
   std::size_t head_pixels = 0;
+  // builtin:slab's closed form E(x) = Σ w_i Φ((x − x₀)/σ_i): its 10–90% width per channel, and
+  // the CPU reference's own largest deviation from it outside ±0.25 mm (% of the step).
+  ChannelValues edge_width_model_mm = noChannelValues();
+  ChannelValues reference_edge_error = noChannelValues();
   double anchor_end_ms = 0.0;      // the anchor measured again after the sweep (drift check)
   std::vector<std::string> notes;  // what was skipped and why
   std::vector<BenchRow> rows;
@@ -115,14 +149,15 @@ std::vector<BenchConfig> designSweep(const BoardConfig& board, const GlCapabilit
 BenchReport runBench(const GlCapabilities& caps, const Scene& scene, const BoardConfig& board,
                      const BenchOptions& options, const BenchCallbacks& callbacks = {});
 
-// A point of the trade: lower time and higher PSNR are better.
+// A point of the trade: lower time and higher accuracy are better (the bench's front uses the
+// negated red scattering error).
 struct TradePoint {
   double time_ms;
-  double psnr_db;
+  double accuracy;
 };
 // on_front[i]: no other point is at least as fast and at least as accurate and strictly better
-// in one of the two. Points with a non-finite time or a NaN PSNR are never on the front and
-// dominate nothing; +Inf PSNR (an exact image) is the best accuracy.
+// in one of the two. Points with a non-finite time or a NaN accuracy are never on the front
+// and dominate nothing; +Inf accuracy (an exact answer) is the best.
 std::vector<bool> paretoFront(const std::vector<TradePoint>& points);
 
 double medianOf(std::vector<double> values);
