@@ -28,11 +28,11 @@ class BenchAccuracy : public test::GlTest {};
 TEST_F(BenchAccuracy, PresetsOrderByRedScatteringAndTheBlurAndEdgeMeetTheirGoals) {
   const Scene head = makeDefaultHeadScene();
   const BoardConfig board = resolveBoardConfig("generic-mesa");
-  AccuracyProbeOptions options;
+  ReferenceOptions options;
   options.width = kWidth;
   options.height = kHeight;
-  options.reference_spacing_mm = 1.0;  // CI size: the bench's --quick spacing
-  options.use_cache = false;           // computed here, never an older file
+  options.sample_spacing_mm = 1.0;  // CI size: the bench's --quick spacing
+  options.use_cache = false;        // computed here, never an older file
   AccuracyProbe probe(caps(), head, options);
 
   std::map<std::string, BenchRow> rows;

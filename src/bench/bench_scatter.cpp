@@ -140,23 +140,15 @@ std::shared_ptr<const ShadowVisibilityMap> gpuShadowVisibility(const Renderer& r
 }
 
 AccuracyProbe::AccuracyProbe(const GlCapabilities& caps, const Scene& head,
-                             const AccuracyProbeOptions& options,
+                             const ReferenceOptions& reference,
                              std::function<void(const std::string&)> on_message)
     : caps_(caps),
       head_(head),
       slab_(makeSlabScene()),
-      options_(options),
-      on_message_(std::move(on_message)) {}
-
-ReferenceOptions AccuracyProbe::referenceOptions() const {
-  ReferenceOptions o;
-  o.width = options_.width;
-  o.height = options_.height;
-  o.sample_spacing_mm = options_.reference_spacing_mm;
-  o.cache_dir = options_.cache_dir;
-  o.use_cache = options_.use_cache;
-  o.diffuse_only = true;
-  return o;
+      reference_(reference),
+      on_message_(std::move(on_message)) {
+  reference_.diffuse_only = true;
+  reference_.gpu_visibility = nullptr;
 }
 
 const AccuracyProbe::Baseline& AccuracyProbe::baselineFor(const RenderSettings& settings) {
@@ -168,7 +160,7 @@ const AccuracyProbe::Baseline& AccuracyProbe::baselineFor(const RenderSettings& 
   renderer.renderFrame();
   Baseline baseline;
   baseline.gpu_plain = renderer.finalImageLinear(true);
-  ReferenceOptions o = referenceOptions();
+  ReferenceOptions o = reference_;
   o.gpu_visibility = gpuShadowVisibility(renderer);
   if (on_message_) {
     on_message_("reference on the GPU's visibility (shadow map " +
@@ -178,6 +170,8 @@ const AccuracyProbe::Baseline& AccuracyProbe::baselineFor(const RenderSettings& 
   baseline.ref = renderReference(head_, o);
   o.scatter = false;
   baseline.ref_noscatter = renderReference(head_, o);
+  baseline.sheet_mask = baseline.ref.mask;
+  for (std::uint8_t& m : baseline.sheet_mask) m = m == kMaskSkin ? 1 : 0;
   return baselines_.emplace(key, std::move(baseline)).first->second;
 }
 
@@ -185,15 +179,14 @@ void AccuracyProbe::measureHead(Renderer& renderer, const RenderSettings& settin
   const Baseline& baseline = baselineFor(settings);
   const std::vector<float> gpu = renderer.finalImageLinear(true);
   const ScatterErrors e = scatterErrors(gpu, baseline.gpu_plain, baseline.ref.linear_rgb,
-                                        baseline.ref_noscatter.linear_rgb, options_.width,
-                                        options_.height, baseline.ref.mask);
+                                        baseline.ref_noscatter.linear_rgb, reference_.width,
+                                        reference_.height, baseline.ref.mask);
   row->scatter_error = toChannels(e.error);
-  std::vector<std::uint8_t> sheet = baseline.ref.mask;
-  for (std::uint8_t& m : sheet) m = m == kMaskSkin ? 1 : 0;
-  row->scatter_error_sheet = toChannels(
-      scatterErrors(gpu, baseline.gpu_plain, baseline.ref.linear_rgb,
-                    baseline.ref_noscatter.linear_rgb, options_.width, options_.height, sheet)
-          .error);
+  row->scatter_error_sheet =
+      toChannels(scatterErrors(gpu, baseline.gpu_plain, baseline.ref.linear_rgb,
+                               baseline.ref_noscatter.linear_rgb, reference_.width,
+                               reference_.height, baseline.sheet_mask)
+                     .error);
   row->scatter_denominator = toChannels(e.denominator_rms);
   row->scatter_error_mean = e.mean;
 
@@ -274,12 +267,12 @@ void AccuracyProbe::measureReferenceEdge(BenchReport* report) {
   // reference itself is 0.76% off in green (the spacing quantises the step), at 0.15 mm and 4σ
   // 0.07 / 0.19 / 0.15%.
   Scene strip = slab_;
-  const int width = options_.width, height = 2;
+  const int width = reference_.width, height = 2;
   const double distance_m = glm::length(glm::dvec3(strip.camera.position - strip.camera.target));
   const double half_height_m = kSlabViewHalfWidthM * height / width;
   strip.camera.vertical_fov_deg =
       static_cast<float>(glm::degrees(2.0 * std::atan(half_height_m / distance_m)));
-  ReferenceOptions o = referenceOptions();
+  ReferenceOptions o = reference_;
   o.width = width;
   o.height = height;
   o.sample_spacing_mm = kSlabReferenceSpacingMm;

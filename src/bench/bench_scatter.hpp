@@ -39,17 +39,11 @@ namespace skin {
 // The renderer's shadow map read back, as the reference evaluates it.
 std::shared_ptr<const ShadowVisibilityMap> gpuShadowVisibility(const Renderer& renderer);
 
-struct AccuracyProbeOptions {
-  int width = 0;
-  int height = 0;
-  double reference_spacing_mm = 0.3;
-  std::string cache_dir;  // the reference cache; empty: the default folder
-  bool use_cache = true;
-};
-
 class AccuracyProbe {
  public:
-  AccuracyProbe(const GlCapabilities& caps, const Scene& head, const AccuracyProbeOptions& options,
+  // `reference`: the head's reference as the bench computes it (size, spacing, cache); the
+  // probe's references add diffuse-only and their visibility to it.
+  AccuracyProbe(const GlCapabilities& caps, const Scene& head, const ReferenceOptions& reference,
                 std::function<void(const std::string&)> on_message = {});
 
   // scatter_* and blur_error of `row` from `renderer`, which rendered the head with `settings`
@@ -64,16 +58,16 @@ class AccuracyProbe {
  private:
   struct Baseline {
     std::vector<float> gpu_plain;
-    ReferenceImage ref;            // on the GPU's visibility
-    ReferenceImage ref_noscatter;  // the same, the profile as a delta
+    ReferenceImage ref;                    // on the GPU's visibility
+    ReferenceImage ref_noscatter;          // the same, the profile as a delta
+    std::vector<std::uint8_t> sheet_mask;  // 1 on ref's kMaskSkin pixels (thin skin left out)
   };
   const Baseline& baselineFor(const RenderSettings& settings);
-  ReferenceOptions referenceOptions() const;
 
   GlCapabilities caps_;
   const Scene& head_;
   Scene slab_;
-  AccuracyProbeOptions options_;
+  ReferenceOptions reference_;  // diffuse-only, visibility ray-cast
   std::function<void(const std::string&)> on_message_;
   // By what decides the shadow: shadow-map size and hair shadows.
   std::map<std::tuple<int, bool>, Baseline> baselines_;

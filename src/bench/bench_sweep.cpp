@@ -378,13 +378,7 @@ BenchReport runBench(const GlCapabilities& caps, const Scene& scene, const Board
 
   // The scattering measures' own truths: per shadow configuration the reference on the GPU's
   // visibility with and without scattering (computed on first use), and builtin:slab's edge.
-  AccuracyProbeOptions probe_options;
-  probe_options.width = options.width;
-  probe_options.height = options.height;
-  probe_options.reference_spacing_mm = options.reference_spacing_mm;
-  probe_options.cache_dir = options.cache_dir;
-  probe_options.use_cache = options.use_cache;
-  AccuracyProbe probe(caps, scene, probe_options, message);
+  AccuracyProbe probe(caps, scene, ref_options, message);
   probe.measureReferenceEdge(&report);
 
   for (std::size_t i = 0; i < configs.size(); ++i) {

@@ -316,6 +316,21 @@ FrameStats Renderer::renderFrame(StageSink* stages) {
   return stats;
 }
 
+FinalInputs Renderer::finalInputs(LightMapSlot light_map, bool diffuse_only) const {
+  FinalInputs inputs;
+  if (plan_.light_map_size > 0) {
+    inputs.light_map = &slotTarget(light_map).texture();
+    inputs.light_map_decode = 1.0f / encode_scale_;
+  }
+  inputs.camera_position_head = camera_position_head_;
+  inputs.diffuse_only = diffuse_only;
+  if (preintegrated_lut_) {
+    inputs.preintegrated_lut = &preintegrated_lut_;
+    inputs.lut_curvature_range_per_mm = lut_curvature_range_;
+  }
+  return inputs;
+}
+
 void Renderer::runPass(const PlannedPass& pass, bool cull, bool clear_mask_only,
                        LightMapSlot& current) {
   switch (pass.kind) {
@@ -368,18 +383,8 @@ void Renderer::runPass(const PlannedPass& pass, bool cull, bool clear_mask_only,
       break;
     }
     case PassKind::kFinal: {
-      FinalInputs inputs;
-      if (plan_.light_map_size > 0) {
-        inputs.light_map = &slotTarget(current).texture();
-        inputs.light_map_decode = 1.0f / encode_scale_;
-      }
-      inputs.camera_position_head = camera_position_head_;
-      inputs.diffuse_only = settings_.diffuse_only;
-      if (preintegrated_lut_) {
-        inputs.preintegrated_lut = &preintegrated_lut_;
-        inputs.lut_curvature_range_per_mm = lut_curvature_range_;
-      }
-      final_pass_->run(final_target_, all_draws_, lighting_, inputs);
+      final_pass_->run(final_target_, all_draws_, lighting_,
+                       finalInputs(current, settings_.diffuse_only));
       // Inside the pass (and its timing): read-back, display blits and dumps see the resolve.
       if (final_multisample_) final_multisample_.resolveInto(final_target_.framebuffer());
       break;

@@ -28,6 +28,7 @@ class IrradiancePass;
 class StretchMapPass;
 class PoissonBlurPass;
 class FinalPass;
+struct FinalInputs;
 class TextureViewPass;
 
 struct FrameStats {
@@ -149,6 +150,9 @@ class Renderer {
   // Per skin draw, the triangles with a vertex that can face the camera: the culled passes
   // rasterize only those (the cull mask still decides per texel).
   void updateFacingTriangles();
+  // What the final pass reads, with `light_map` as its light map: the frame's draw and the
+  // linear redraw share it.
+  FinalInputs finalInputs(LightMapSlot light_map, bool diffuse_only) const;
   void runPass(const PlannedPass& pass, bool cull, bool clear_mask_only, LightMapSlot& current);
   void handStage(StageSink& stages, const PlannedPass& pass, int current) const;
   void dumpStage(StageSink& stages, const std::string& name, const RenderTarget& target,

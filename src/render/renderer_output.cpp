@@ -144,18 +144,8 @@ std::vector<float> Renderer::finalImageLinear(bool diffuse_only) const {
   }
   const RenderTarget target(settings_.width, settings_.height, *format,
                             DepthAttachment::kRenderbuffer24, "final image (linear)");
-  FinalInputs inputs;
-  if (plan_.light_map_size > 0) {
-    inputs.light_map = &slotTarget(final_light_map_).texture();
-    inputs.light_map_decode = 1.0f / encode_scale_;
-  }
-  inputs.camera_position_head = camera_position_head_;
-  inputs.diffuse_only = diffuse_only;
+  FinalInputs inputs = finalInputs(final_light_map_, diffuse_only);
   inputs.linear_output = true;
-  if (preintegrated_lut_) {
-    inputs.preintegrated_lut = &preintegrated_lut_;
-    inputs.lut_curvature_range_per_mm = lut_curvature_range_;
-  }
   final_pass_->run(target, all_draws_, lighting_, inputs);
   const std::vector<float> rgba = target.readRgbaFloat();
   const int w = settings_.width, h = settings_.height;
