@@ -2,14 +2,54 @@
 // a specular lobe per light (or, for the plain technique, direct Lambert).
 #pragma once
 
+#include <optional>
+#include <vector>
+
 #include "gl/program.hpp"
 #include "passes/pass_inputs.hpp"
 
 namespace skin {
 
+// The most texture-space stages the final pass reads (MAX_TEXTURE_STAGES in final.frag, defined
+// from this constant by the pass).
+inline constexpr int kMaxTextureStages = 6;
+
+// One blurred stage of d'Eon's sum as the final pass reads it: from its own level (a texture
+// allocated at the preset's largest size for that level, used over a viewport of it).
+struct TextureStage {
+  const Texture2D* texture = nullptr;  // rgb = irradiance * encode scale, a = coverage
+  glm::vec2 uv_scale{1.0f};            // light-map uv -> this texture's coordinates
+  glm::vec3 weight{0.0f};              // per channel
+};
+
+// The diffuse light of a skin draw (use_light_map) when stage 0 is computed per pixel:
+//   sharp_weight  * E(x, the shadow map's own PCF)
+// + folded_weight * E(x, the shadow filtered by a Gaussian of folded_shadow_sigma_texels)
+// + sum over texture_stages of weight * stage(x)
+// where E is the irradiance the irradiance pass would store (the lights through the shadow
+// map, plus the ambient). Per channel, the three weights together sum to 1.
+struct PerPixelDiffuse {
+  glm::vec3 sharp_weight{0.0f};   // stage 0
+  glm::vec3 folded_weight{0.0f};  // the stages folded into the per-pixel term this frame
+  // Standard deviation of the folded term's shadow filter, in shadow-map texels (the folded
+  // stages' weighted variance, times the kernel-size multiplier squared, in mm^2, over mm per
+  // shadow texel squared). 0: no widening.
+  float folded_shadow_sigma_texels = 0.0f;
+  std::vector<TextureStage> texture_stages;  // at most kMaxTextureStages
+};
+
 struct FinalInputs {
-  const Texture2D* light_map = nullptr;  // for the draws with use_light_map
-  float light_map_decode = 1.0f;
+  // For the draws with use_light_map when per_pixel is empty: the whole stage sum (stage 0
+  // included), as the fixed-resolution pipeline and a reused far-LOD light map hold it.
+  const Texture2D* light_map = nullptr;
+  float light_map_decode = 1.0f;       // also decodes texture_stages
+  glm::vec2 light_map_uv_scale{1.0f};  // light-map uv -> light_map's coordinates
+  // Set: stage 0 (and the folded stages) per pixel, the rest from texture_stages.
+  std::optional<PerPixelDiffuse> per_pixel;
+  // The shadowed key light's specular: true, the per-pixel shadow (a shadow map was rendered
+  // this frame); false, the blurred light map's luminance over the key's unshadowed
+  // irradiance (the paper's way, and the only one when the light map is reused).
+  bool specular_shadow_per_pixel = false;
   glm::vec3 camera_position_head{0.0f};
   glm::vec3 background{0.02f, 0.02f, 0.025f};  // linear
   float exposure = 1.0f;
