@@ -181,6 +181,78 @@ int main(int argc, char** argv) {
     d["meshes"][0]["extras"] = {{"skin_role", "opaque"}};
   });
   variant("centimetres", [](json& d, Bytes&) { d["nodes"][0]["scale"] = {100, 100, 100}; });
+  // Issue 15's memory bombs, for the fuzzer to grow from: the budget must meet each.
+  variant("zero_filled_accessors", [](json& d, Bytes&) {
+    d["accessors"].push_back({{"componentType", 5126}, {"type", "VEC3"}, {"count", 149999999}});
+    d["accessors"].push_back({{"componentType", 5126}, {"type", "VEC2"}, {"count", 149999999}});
+    const int n = static_cast<int>(d["accessors"].size());
+    d["meshes"][0]["primitives"][0] = {
+        {"attributes", {{"POSITION", n - 2}, {"NORMAL", n - 2}, {"TEXCOORD_0", n - 1}}}};
+  });
+  variant("zero_filled_small", [](json& d, Bytes&) {
+    d["accessors"].push_back({{"componentType", 5126}, {"type", "VEC3"}, {"count", 300000}});
+    d["meshes"][0]["primitives"][0]["attributes"]["NORMAL"] =
+        static_cast<int>(d["accessors"].size() - 1);
+  });
+  variant("instances", [](json& d, Bytes&) {
+    d["scenes"][0]["nodes"] = json::array();
+    for (int i = 0; i < 2000; ++i) {
+      d["nodes"].push_back({{"mesh", 0}});
+      d["scenes"][0]["nodes"].push_back(d["nodes"].size() - 1);
+    }
+  });
+  variant("node_dag", [](json& d, Bytes&) {
+    const int first = static_cast<int>(d["nodes"].size());
+    for (int i = 0; i < 30; ++i)
+      d["nodes"].push_back({{"children", {first + i + 1, first + i + 1}}});
+    d["nodes"].push_back({{"mesh", 0}});
+    d["scenes"][0]["nodes"] = {first};
+  });
+  variant("deep_nodes", [](json& d, Bytes&) {
+    const int first = static_cast<int>(d["nodes"].size());
+    for (int i = 0; i < 100; ++i) d["nodes"].push_back({{"children", {first + i + 1}}});
+    d["nodes"].push_back({{"mesh", 0}});
+    d["scenes"][0]["nodes"] = {first};
+  });
+  variant("dotdot_image_uri", [](json& d, Bytes&) {
+    if (d.contains("images") && !d["images"].empty()) {
+      d["images"][0] = {{"uri", "../../../../etc/hostname"}};
+    } else {
+      d["images"] = {{{"uri", "%2e%2e/%2e%2e/etc/hostname"}}};
+    }
+  });
+  variant("dotdot_buffer_uri", [](json& d, Bytes&) {
+    d["buffers"].push_back({{"byteLength", 16}, {"uri", "../../../../proc/self/environ"}});
+  });
+  variant("file_uri", [](json& d, Bytes&) {
+    d["buffers"].push_back({{"byteLength", 16}, {"uri", "file:///etc/hostname"}});
+  });
+  variant("bad_data_uri", [](json& d, Bytes&) {
+    d["buffers"].push_back(
+        {{"byteLength", 3}, {"uri", "data:application/octet-stream;base64,@@@@"}});
+  });
+  // A 1×1 PNG and a SOF-only JPEG whose headers claim 16384² pixels, used by a material.
+  const auto huge_image = [&](const char* name, const Bytes& image, const char* mime) {
+    variant(name, [image, mime](json& d, Bytes& b) {
+      while (b.size() % 4) b.push_back(0);
+      const std::size_t at = b.size();
+      b.insert(b.end(), image.begin(), image.end());
+      d["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", at}, {"byteLength", image.size()}});
+      d["buffers"][0]["byteLength"] = b.size();
+      d["images"] = {{{"bufferView", d["bufferViews"].size() - 1}, {"mimeType", mime}}};
+      d["textures"] = {{{"source", 0}}};
+      d["materials"] = {{{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}}};
+      d["meshes"][0]["primitives"][0]["material"] = 0;
+    });
+  };
+  Bytes png = {0x89, 'P', 'N', 'G',  '\r', '\n', 0x1A, '\n', 0,   0,   0,   13,   'I',  'H',  'D',
+               'R',  0,   0,   0x40, 0,    0,    0,    0x40, 0,   8,   6,   0,    0,    0,    0,
+               0,    0,   0,   0,    0,    0,    0,    'I',  'E', 'N', 'D', 0xAE, 0x42, 0x60, 0x82};
+  huge_image("huge_png_header", png, "image/png");
+  huge_image("huge_jpeg_header",
+             Bytes{0xFF, 0xD8, 0xFF, 0xC0, 0x00, 0x11, 0x08, 0x40, 0x00, 0x40, 0x00,
+                   0x03, 0x01, 0x11, 0x00, 0x02, 0x11, 0x00, 0x03, 0x11, 0x00},
+             "image/jpeg");
 
   Bytes truncated(textured.begin(), textured.begin() + textured.size() / 2);
   save("truncated.glb", truncated);

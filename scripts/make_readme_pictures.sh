@@ -59,6 +59,7 @@ cat >"$work_dir/LeePerrySmith.skin.json" <<EOF
 EOF
 key_light_dir="-0.3,1,0.3"  # tried: from the upper right and steeper; this shows the most red
 scan_view=(--scene "$scan_dir/LeePerrySmith.glb" --sidecar "$work_dir/LeePerrySmith.skin.json"
+  --asset-root "$scan_dir"
   --size 1200x1200 --camera-distance 0.2 --camera-elevation -5 --light-dir "$key_light_dir")
 lips_crop="250,130,950,830"  # pixels of the 1200x1200 render: upper lip to the jaw
 for technique in plain texture-space; do

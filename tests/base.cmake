@@ -2,3 +2,4 @@
 skin_add_test(test_image_io SOURCES test_image_io.cpp LIBS skin_base)
 skin_add_test(test_atomic_file SOURCES test_atomic_file.cpp LIBS skin_base)
 skin_add_test(test_tone_map SOURCES test_tone_map.cpp LIBS skin_base)
+skin_add_test(test_checked_arithmetic SOURCES test_checked_arithmetic.cpp LIBS skin_base)

@@ -8,12 +8,14 @@
 #include <fstream>
 #include <functional>
 #include <limits>
+#include <optional>
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <nlohmann/json.hpp>
 
 #include "base/image_io.hpp"
 #include "scene/default_head.hpp"
+#include "scene/gltf/accessor_bounds.hpp"
 #include "scene/gltf_loader.hpp"
 #include "scene/gltf_writer.hpp"
 #include "scene/mesh_tools.hpp"
@@ -134,6 +136,12 @@ GltfFile quad(int index_type = 5123, bool with_normals = true) {
     idx = f.accessor(std::vector<std::uint32_t>{0, 1, 2, 0, 2, 3}, 5125, "SCALAR", 6);
   f.primitive(attr, idx);
   return f;
+}
+
+// Images no used material reads are not decoded: a material makes `texture` one that is.
+void useAsBaseColor(GltfFile& f, int texture) {
+  f.doc["materials"] = {{{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", texture}}}}}}};
+  f.doc["meshes"][0]["primitives"][0]["material"] = 0;
 }
 
 class TempDir {
@@ -721,7 +729,7 @@ TEST(BadInput, HugeImageDimensionsAreRefusedBeforeDecoding) {
       for (int i = 0; i < 4; ++i) p[at + i] = static_cast<std::uint8_t>(size >> (24 - 8 * i));
     }
     GltfFile f = quad();
-    f.image(p);
+    useAsBaseColor(f, f.image(p));
     return f.glb();
   };
   LoadOptions small;
@@ -735,13 +743,13 @@ TEST(BadInput, HugeImageDimensionsAreRefusedBeforeDecoding) {
 // chunk's declared length before reading it.
 TEST(BadInput, ImageViewsOutsideTheBufferAndLyingPngChunks) {
   GltfFile f = quad();
-  f.image(png(1, 1, 3, {1, 2, 3}));
+  useAsBaseColor(f, f.image(png(1, 1, 3, {1, 2, 3})));
   f.doc["bufferViews"].back()["byteLength"] = 100000;
   EXPECT_MESSAGE([&] { loadBytes(f.glb()); }, "gen.glb", "image 0", "lies outside buffer 0");
   std::vector<std::uint8_t> p = png(1, 1, 3, {1, 2, 3});
   p[33] = 0x7F;  // the chunk after IHDR (IDAT) claims ~2 GB
   GltfFile g = quad();
-  g.image(p);
+  useAsBaseColor(g, g.image(p));
   EXPECT_MESSAGE([&] { loadBytes(g.glb()); }, "image 0", "truncated or corrupt PNG");
 }
 
@@ -827,6 +835,101 @@ TEST(RoundTrip, AWrittenSceneLoadsBackTheSame) {
   EXPECT_NEAR(glm::length(r.scene.camera.target - s.camera.target), 0, 1e-4f);
 }
 
+// --- limits before allocation: the budget, the caps, the folders ------------------------
+
+// The accessor bounds of accessors.cpp with a 32-bit size type (what size_t is on armhf):
+// 2^30 four-byte elements at offset 8 need 4 GiB + 4 bytes, which 32 bits wrap to 4.
+TEST(AccessorBounds, A32BitWrapIsRefusedNotRead) {
+  using U32 = std::uint32_t;
+  EXPECT_TRUE((gltf::elementsFitInView<U32>(100, 8, 4, 23, 4)));   // ends at 8 + 88 + 4 = 100
+  EXPECT_FALSE((gltf::elementsFitInView<U32>(100, 8, 4, 24, 4)));  // 104
+  EXPECT_FALSE((gltf::elementsFitInView<U32>(100, 8, 4, 1u << 30, 4)));
+  EXPECT_FALSE((gltf::elementsFitInView<U32>(0xFFFFFFFFu, 0xFFFFFFF0u, 4, 5, 4)));  // offset wraps
+  EXPECT_FALSE((gltf::elementsEnd<U32>(8, 4, 1u << 30, 4)));
+  EXPECT_EQ((gltf::elementsEnd<std::uint64_t>(8, 4, 1u << 30, 4)), (std::uint64_t{1} << 32) + 8);
+  EXPECT_TRUE((gltf::viewFitsInBuffer<U32>(100, 60, 40)));
+  EXPECT_FALSE((gltf::viewFitsInBuffer<U32>(100, 60, 41)));
+  EXPECT_FALSE((gltf::viewFitsInBuffer<U32>(100, 0xFFFFFFF0u, 0x20u)));  // wraps to 16
+}
+
+TEST(MemoryBudget, TheDefaultIsAQuarterOfMemTotal) {
+  const std::optional<std::size_t> quarter = memTotalQuarterBytes();
+  ASSERT_TRUE(quarter) << "/proc/meminfo has no MemTotal";
+  EXPECT_EQ(LoadOptions{}.memory_budget_bytes, *quarter);
+  std::ifstream meminfo("/proc/meminfo");
+  std::string key;
+  std::uint64_t kib = 0;
+  meminfo >> key >> kib;
+  ASSERT_EQ(key, "MemTotal:");
+  EXPECT_EQ(*quarter, kib / 4 * 1024);
+}
+
+TEST(MemoryBudget, ASmallFileFitsAndTheSameFileIsRefusedUnderATinyBudget) {
+  const std::string text = quad().gltfText();
+  EXPECT_EQ(loadText(text).scene.objects.size(), 1u);
+  LoadOptions tiny;
+  tiny.memory_budget_bytes = 4096;
+  // The JSON trees are the largest item of a small .gltf.
+  EXPECT_MESSAGE([&] { loadText(text, tiny); }, "gen.gltf: needs ",
+                 "over the memory budget of 0.0 MB", "the largest item: the JSON (");
+}
+
+// Images no used material references are never decoded, however large their header claims.
+TEST(MemoryBudget, UnreferencedImagesAreNotDecoded) {
+  std::vector<std::uint8_t> p = png(1, 1, 4, {1, 2, 3, 255});
+  for (int i = 0; i < 4; ++i) {
+    p[16 + i] = static_cast<std::uint8_t>(16384u >> (24 - 8 * i));
+    p[20 + i] = static_cast<std::uint8_t>(16384u >> (24 - 8 * i));
+  }
+  GltfFile f = quad();
+  f.image(p);  // a texture, no material reads it
+  LoadOptions small;
+  small.memory_budget_bytes = 64u << 20;
+  EXPECT_EQ(loadBytes(f.glb(), small).scene.objects.size(), 1u);
+  f.doc["materials"] = {{{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}}};
+  f.doc["meshes"][0]["primitives"][0]["material"] = 0;
+  EXPECT_MESSAGE([&] { loadBytes(f.glb(), small); }, "gen.glb", "over the memory budget",
+                 "image 0 (16384x16384x4 decoded, 3 copies)");
+}
+
+TEST(MemoryBudget, InstancesCountTheirCopies) {
+  GltfFile f = quad();
+  LoadOptions o;
+  o.max_scene_objects = 3;
+  for (int i = 1; i < 4; ++i) {
+    f.doc["nodes"].push_back({{"mesh", 0}});
+    f.doc["scenes"][0]["nodes"].push_back(i);
+  }
+  EXPECT_MESSAGE([&] { loadText(f.gltfText(), o); }, "gen.gltf", "the scene has 4 objects",
+                 "over the limit of 3");
+  o.max_scene_objects = 4;
+  EXPECT_EQ(loadText(f.gltfText(), o).scene.objects.size(), 4u);
+}
+
+TEST(AssetFolders, UrisInsideTheFolderLoadAndEscapesAreRefusedByName) {
+  TempDir dir;
+  std::system(("mkdir -p '" + dir.path() + "/sub'").c_str());
+  GltfFile f = quad();
+  json d = f.doc;
+  d["buffers"] = json::array({{{"byteLength", f.bin.size()}, {"uri", "sub/../sub/q%20uad.bin"}}});
+  dir.write("sub/q uad.bin", f.bin);
+  const std::string inside = dir.write("inside.gltf", d.dump());
+  EXPECT_EQ(loadGltfScene(inside).scene.objects.size(), 1u);
+  d["buffers"][0]["uri"] = "../" + dir.path().substr(dir.path().rfind('/') + 1) + "x/q.bin";
+  const std::string sibling = dir.write("sibling.gltf", d.dump());  // a folder sharing a prefix
+  EXPECT_MESSAGE([&] { loadGltfScene(sibling); }, "sibling.gltf", "buffer 0: URI '../",
+                 "outside the model's folder");
+  // An asset root allows a folder explicitly.
+  TempDir other;
+  other.write("q.bin", f.bin);
+  d["buffers"][0]["uri"] = "../" + other.path().substr(other.path().rfind('/') + 1) + "/q.bin";
+  const std::string outside = dir.write("outside.gltf", d.dump());
+  EXPECT_MESSAGE([&] { loadGltfScene(outside); }, "outside.gltf", "outside the model's folder");
+  LoadOptions roots;
+  roots.asset_roots = {other.path()};
+  EXPECT_EQ(loadGltfScene(outside, roots).scene.objects.size(), 1u);
+}
+
 // --- the third-party files in ../shared/assets ---------------------------------------------
 
 class SharedAssets : public ::testing::Test {
@@ -848,8 +951,9 @@ LoadOptions opaque(TempDir& dir) {
 
 TEST_F(SharedAssets, LeePerrySmithLoadsWithItsSideMaps) {
   TempDir dir;
-  LoadOptions o;
   const std::string d = file("LeePerrySmith");
+  LoadOptions o;
+  o.asset_roots = {d};  // the side-car in the temporary folder names the scan's maps
   o.sidecar_path = dir.write("lps.skin.json",
                              R"({"materials": {"Material.002": {
       "base_color": ")" + d + R"(/Map-COL.jpg", "normal": ")" +

@@ -185,6 +185,7 @@ TEST_F(SharedAssetRenderTest, LeePerrySmithRendersAndItsNormalMapShows) {
   TempDir dir;
   const std::string d = file("LeePerrySmith");
   LoadOptions o;
+  o.asset_roots = {d};  // the side-car in the temporary folder names the scan's maps
   o.sidecar_path = dir.write("lps.skin.json", R"({"materials": {"Material.002": {
       "base_color": ")" + d + R"(/Map-COL.jpg",
       "normal": ")" + d + R"(/Infinite-Level_02_Tangent_SmoothUV.jpg",

@@ -1,10 +1,12 @@
 #include "app/cli_common.hpp"
 
+#include <filesystem>
 #include <iostream>
 #include <map>
 
 #include "config/board_config.hpp"
 #include "gl/gl.hpp"
+#include "scene/gltf_loader.hpp"
 #include "scene/input_error.hpp"
 
 namespace skin {
@@ -36,6 +38,35 @@ void addSceneOptions(CLI::App& command, std::string* scene_path, std::string* si
   command.add_option("--sidecar", *sidecar,
                      "Side-car JSON for --scene: mesh roles and external maps (default: "
                      "<scene>.skin.json next to the file)");
+  // Both go to the loader's process-wide defaults (setLoadDefaults), which every LoadOptions
+  // starts from, so each command that loads a scene honours them.
+  command
+      .add_option_function<std::size_t>(
+          "--memory-budget",
+          [](const std::size_t& megabytes) {
+            LoadDefaults defaults = loadDefaults();
+            defaults.memory_budget_bytes = megabytes << 20;
+            setLoadDefaults(defaults);
+          },
+          "Memory a --scene file may cost, in MiB, checked before anything is allocated; over "
+          "it the file is refused (exit 2)")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{1} << 20))
+      ->default_str(std::to_string(defaultMemoryBudgetBytes() >> 20) +
+                    (memTotalQuarterBytes() ? " (a quarter of MemTotal)" : " (MemTotal unknown)"));
+  command.add_option_function<std::vector<std::string>>(
+      "--asset-root",
+      [](const std::vector<std::string>& folders) {
+        LoadDefaults defaults = loadDefaults();
+        for (const std::string& f : folders) {
+          if (!std::filesystem::is_directory(f)) {
+            throw CLI::ValidationError("--asset-root", "'" + f + "' is not a folder");
+          }
+          defaults.asset_roots.push_back(f);
+        }
+        setLoadDefaults(defaults);
+      },
+      "A folder besides the model's (and the side-car's) that its URIs and the side-car's "
+      "paths may read (repeatable)");
 }
 
 void addSizeOption(CLI::App& command, std::optional<ImageSize>* size,

@@ -22,7 +22,8 @@ namespace skin {
 void addBoardOption(CLI::App& command, std::string* board);
 // --platform auto|egl|osmesa; left unset, the board's egl_platform decides.
 void addPlatformOption(CLI::App& command, std::optional<PlatformChoice>* platform);
-// --scene FILE and --sidecar FILE: a glTF head instead of the built-in one.
+// --scene FILE and --sidecar FILE: a glTF head instead of the built-in one; --memory-budget MB
+// and --asset-root DIR (repeatable): the loader's limits for it (see gltf_loader.hpp).
 void addSceneOptions(CLI::App& command, std::string* scene_path, std::string* sidecar);
 // --size WxH (parseImageSize); `default_text` says what an unset size means for this command.
 void addSizeOption(CLI::App& command, std::optional<ImageSize>* size,

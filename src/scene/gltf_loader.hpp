@@ -59,6 +59,32 @@
 // ground, defaultAmbientLight(), with the sky along glTF's +Y whatever the camera. A file that
 // brings its own lights keeps a zero ambient: its lights are all the light there is.
 //
+// Memory budget (checked on the JSON before tinygltf or the loader allocate by what the file
+// declares, and on each image's header before it is decoded): the sum of
+//   - the file itself and its JSON as two parsed trees (ours and tinygltf's), counted as
+//     3 bytes per byte of string text and 64 per byte of everything else,
+//   - tinygltf's objects (nodes, meshes, primitives, accessors, materials... × their sizes),
+//   - every buffer's byteLength,
+//   - every instanced triangle primitive as Mesh stores it (positions, normals — computed
+//     when absent —, tangents when present or needed, UV sets, 32-bit indices), once for the
+//     decoded mesh and once per instance: each SceneObject holds its own copy of its mesh and
+//     material, as the renderer takes them. Accessors count by their declared count whether
+//     they have a buffer view or are zero-filled;
+//   - every image a used material references, width × height × channels from its header,
+//     once for tinygltf's decoded copy and once per material and per object holding it.
+//     Images no used material references are not decoded at all.
+// over `memory_budget_bytes`: one line naming the largest item and the budget. The default
+// budget is a quarter of MemTotal in /proc/meminfo, read at run time (512 MiB when that cannot
+// be read); the command line's --memory-budget MB replaces it (setLoadDefaults below).
+// The node tree is walked on the JSON first, without recursion: more than max_nodes nodes,
+// a node with two parents (or in a cycle), a hierarchy deeper than 64 levels, or more than
+// max_scene_objects objects (instances × triangle primitives) is refused there.
+//
+// Files outside the model's folder: buffer and image URIs are URL-decoded, then refused when
+// they are absolute, name a scheme (file:, http:...), or resolve (symlinks included) outside
+// the model's folder and the asset roots; data: URIs must be base64 that decodes. The
+// side-car's image paths follow the same rule relative to the side-car's folder.
+//
 // Units: a scene whose largest extent is outside [min_extent_m, max_extent_m] was authored
 // in other units; it is rescaled (warning) or refused (UnitPolicy): by the power of ten
 // that makes it 0.1..0.5 m across (cm, mm), else to a nominal 0.25 m.
@@ -66,6 +92,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -75,6 +102,20 @@
 namespace skin {
 
 enum class UnitPolicy { kRescale, kReject, kKeep };
+
+// What the command line sets for every load of the process (--memory-budget, --asset-root);
+// a LoadOptions{} starts from it. Set once, before the first load.
+struct LoadDefaults {
+  std::size_t memory_budget_bytes = 0;  // 0: a quarter of MemTotal (see "Memory budget")
+  std::vector<std::string> asset_roots;
+};
+void setLoadDefaults(LoadDefaults defaults);
+const LoadDefaults& loadDefaults();
+// The budget a LoadOptions{} gets: LoadDefaults' when set, else MemTotal / 4, else 512 MiB.
+std::size_t defaultMemoryBudgetBytes();
+// MemTotal / 4 from /proc/meminfo, nullopt when it cannot be read.
+std::optional<std::size_t> memTotalQuarterBytes();
+constexpr std::size_t kFallbackMemoryBudgetBytes = std::size_t{512} << 20;
 enum class LightMapUvPolicy { kRemap, kReject };
 
 struct LoadOptions {
@@ -93,6 +134,12 @@ struct LoadOptions {
   LightMapUvPolicy light_map_uvs = LightMapUvPolicy::kRemap;
   // False: external buffers and images are refused (the fuzzer must not read the disk).
   bool allow_external_files = true;
+  // See "Memory budget" above.
+  std::size_t memory_budget_bytes = defaultMemoryBudgetBytes();
+  std::size_t max_nodes = 100'000;
+  std::size_t max_scene_objects = 10'000;  // instances × triangle primitives
+  // Folders besides the model's (and the side-car's) that URIs and side-car paths may reach.
+  std::vector<std::string> asset_roots = loadDefaults().asset_roots;
 };
 
 struct LoadResult {

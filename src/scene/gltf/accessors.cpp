@@ -4,8 +4,11 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <optional>
 #include <string>
 
+#include "base/checked_arithmetic.hpp"
+#include "scene/gltf/accessor_bounds.hpp"
 #include "scene/mesh_tools.hpp"
 
 namespace skin::gltf {
@@ -95,16 +98,16 @@ const std::uint8_t* viewBytes(const LoadContext& ctx, int view, std::size_t offs
   }
   const std::size_t buffer_size =
       ctx.model.buffers[static_cast<std::size_t>(bv.buffer)].data.size();
-  if (bv.byteOffset > buffer_size || bv.byteLength > buffer_size - bv.byteOffset) {
+  if (!viewFitsInBuffer<std::size_t>(buffer_size, bv.byteOffset, bv.byteLength)) {
     ctx.fail("buffer view " + std::to_string(view) + " (offset " + std::to_string(bv.byteOffset) +
              ", length " + std::to_string(bv.byteLength) + ") lies outside buffer " +
              std::to_string(bv.buffer) + " (" + std::to_string(buffer_size) + " bytes)");
   }
-  if (count > 0 &&
-      (offset > bv.byteLength || stride * (count - 1) + elem > bv.byteLength - offset)) {
+  if (count > 0 && !elementsFitInView<std::size_t>(bv.byteLength, offset, stride, count, elem)) {
+    const std::optional<std::size_t> end = elementsEnd<std::size_t>(offset, stride, count, elem);
     ctx.fail(what + " reads past the end of buffer view " + std::to_string(view) + " (needs " +
-             std::to_string(offset + stride * (count - 1) + elem) + " bytes, the view has " +
-             std::to_string(bv.byteLength) + ")");
+             (end ? std::to_string(*end) : std::string("more than SIZE_MAX")) +
+             " bytes, the view has " + std::to_string(bv.byteLength) + ")");
   }
   return ctx.model.buffers[static_cast<std::size_t>(bv.buffer)].data.data() + bv.byteOffset +
          offset;
@@ -180,6 +183,11 @@ std::vector<T> readAccessor(const LoadContext& ctx, int index, const std::string
   const std::size_t ncomp = static_cast<std::size_t>(
       tinygltf::GetNumComponentsInType(static_cast<std::uint32_t>(acc.type)));
   const std::size_t elem = ncomp * static_cast<std::size_t>(csize);
+  const std::optional<std::size_t> n_values = checkedMul<std::size_t>(acc.count, ncomp);
+  if (!n_values) {
+    ctx.fail(what + " count " + std::to_string(acc.count) + " times " + std::to_string(ncomp) +
+             " components does not fit in this machine's sizes");
+  }
   std::vector<T> out;
   if (acc.bufferView >= 0) {
     const std::size_t view_stride =
@@ -193,7 +201,7 @@ std::vector<T> readAccessor(const LoadContext& ctx, int index, const std::string
     }
     const std::uint8_t* base =
         viewBytes(ctx, acc.bufferView, acc.byteOffset, stride, acc.count, elem, what);
-    out.resize(acc.count * ncomp);
+    out.resize(*n_values);
     for (std::size_t i = 0; i < acc.count; ++i) {
       for (std::size_t c = 0; c < ncomp; ++c) {
         out[i * ncomp + c] = static_cast<T>(
@@ -201,7 +209,7 @@ std::vector<T> readAccessor(const LoadContext& ctx, int index, const std::string
       }
     }
   } else {
-    out.assign(acc.count * ncomp, T{0});  // glTF: no buffer view means zeros (+ sparse)
+    out.assign(*n_values, T{0});  // glTF: no buffer view means zeros (+ sparse)
   }
   if (acc.sparse.isSparse) applySparse(ctx, acc, what, ncomp, csize, out);
   return out;

@@ -2,13 +2,17 @@
 
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <utility>
 
+#include "base/checked_arithmetic.hpp"
 #include "base/image_io.hpp"
+#include "scene/gltf/asset_paths.hpp"
 
 namespace skin::gltf {
 
@@ -31,11 +35,19 @@ struct CallbackContext {
   bool allow_external_files = true;
   std::size_t max_file_bytes = 0;
   std::size_t max_image_pixels = 0;
+  std::vector<std::string> allowed_folders;  // canonical
+  const SceneDemand* demand = nullptr;
+  MemoryLedger* ledger = nullptr;
+  std::string budget_error;  // the ledger's refusal, rethrown after tinygltf returns
 };
 
+// tinygltf also looks for a URI in the working directory: only paths inside the allowed
+// folders (after symlinks) exist for it. The pre-scan refused the URIs that escape by name.
 bool fsFileExists(const std::string& path, void* user) {
   const auto* ctx = static_cast<const CallbackContext*>(user);
-  return ctx->allow_external_files && isFile(path);
+  std::string resolved;
+  return ctx->allow_external_files && confinedPath(path, ctx->allowed_folders, &resolved) &&
+         isFile(path);
 }
 
 // tinygltf's default expands paths with wordexp(); a URI is a path, not a shell word.
@@ -47,7 +59,10 @@ bool fsReadWholeFile(std::vector<unsigned char>* out, std::string* err, const st
                      void* user) {
   const auto* ctx = static_cast<const CallbackContext*>(user);
   std::string why = "external files are disabled for this load";
-  if (ctx->allow_external_files && readFileCapped(path, ctx->max_file_bytes, out, &why)) {
+  std::string resolved;
+  if (ctx->allow_external_files && !confinedPath(path, ctx->allowed_folders, &resolved)) {
+    why = "resolves to '" + resolved + "', outside the model's folder";
+  } else if (ctx->allow_external_files && readFileCapped(path, ctx->max_file_bytes, out, &why)) {
     return true;
   }
   if (err) *err += "cannot read '" + path + "' (" + why + ")\n";
@@ -64,7 +79,12 @@ bool fsWriteWholeFile(std::string* err, const std::string&, const std::vector<un
 // is refused instead of allocated. Keeps the file's channel count and 8 bits per channel.
 bool decodeImage(tinygltf::Image* image, const int image_idx, std::string* err, std::string*, int,
                  int, const unsigned char* bytes, int size, void* user) {
-  const auto* ctx = static_cast<const CallbackContext*>(user);
+  auto* ctx = static_cast<CallbackContext*>(user);
+  const std::uint32_t copies =
+      image_idx >= 0 && static_cast<std::size_t>(image_idx) < ctx->demand->image_copies.size()
+          ? ctx->demand->image_copies[static_cast<std::size_t>(image_idx)]
+          : 1;
+  if (copies == 0) return true;  // no used material reads it: left undecoded
   if (size <= 0 || !pngChunksFit(bytes, static_cast<std::size_t>(size))) {
     if (err) *err += "image " + std::to_string(image_idx) + ": truncated or corrupt PNG\n";
     return false;
@@ -83,6 +103,19 @@ bool decodeImage(tinygltf::Image* image, const int image_idx, std::string* err, 
               std::to_string(h) + " is over the limit of " + std::to_string(ctx->max_image_pixels) +
               " pixels\n";
     }
+    return false;
+  }
+  const std::uint64_t pixel_bytes = static_cast<std::uint64_t>(w) * static_cast<std::uint64_t>(h) *
+                                    static_cast<std::uint64_t>(std::max(header.channels, 1));
+  try {
+    ctx->ledger->charge("image " + std::to_string(image_idx) + " (" + std::to_string(w) + "x" +
+                            std::to_string(h) + "x" + std::to_string(header.channels) +
+                            " decoded, " + std::to_string(copies) + " copies)",
+                        checkedMul<std::uint64_t>(pixel_bytes, copies)
+                            .value_or(std::numeric_limits<std::uint64_t>::max()));
+  } catch (const InputError& e) {
+    ctx->budget_error = e.what();
+    if (err) *err += std::string(e.what()) + "\n";
     return false;
   }
   DecodedImage decoded;
@@ -177,11 +210,15 @@ bool pngChunksFit(const unsigned char* bytes, std::size_t size) {
 }
 
 void parseWithTinygltf(LoadContext& ctx, const std::uint8_t* data, std::size_t size, bool is_glb,
-                       const std::string& base_dir) {
+                       const std::string& base_dir, const SceneDemand& demand,
+                       MemoryLedger& ledger) {
   CallbackContext callbacks;
   callbacks.allow_external_files = ctx.options.allow_external_files;
   callbacks.max_file_bytes = ctx.options.max_file_bytes;
   callbacks.max_image_pixels = ctx.options.max_image_pixels;
+  callbacks.allowed_folders = allowedFolders(base_dir, ctx.options.asset_roots);
+  callbacks.demand = &demand;
+  callbacks.ledger = &ledger;
   tinygltf::TinyGLTF gltf;
   gltf.SetImageLoader(&decodeImage, &callbacks);
   tinygltf::FsCallbacks fs{&fsFileExists, &fsExpandFilePath, &fsReadWholeFile, &fsWriteWholeFile,
@@ -193,6 +230,7 @@ void parseWithTinygltf(LoadContext& ctx, const std::uint8_t* data, std::size_t s
                          : gltf.LoadASCIIFromString(&ctx.model, &err, &warn_text,
                                                     reinterpret_cast<const char*>(data),
                                                     static_cast<unsigned int>(size), base_dir);
+  if (!callbacks.budget_error.empty()) throw InputError(callbacks.budget_error);
   if (!ok) ctx.fail(err.empty() ? "tinygltf could not load it" : oneLine(err));
   for (const std::string& line : splitLines(warn_text)) ctx.warn(line);
 }

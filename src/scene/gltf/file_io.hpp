@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "scene/gltf/load_context.hpp"
+#include "scene/gltf/memory_budget.hpp"
 
 namespace skin::gltf {
 
@@ -30,8 +31,11 @@ bool readFileCapped(const std::string& path, std::size_t max_bytes, std::vector<
 bool pngChunksFit(const unsigned char* bytes, std::size_t size);
 
 // Parses the pre-scanned bytes (GLB when `is_glb`, else JSON text) into ctx.model, external
-// URIs resolved against `base_dir`; tinygltf's warnings become ctx's, its error a failure.
+// URIs resolved against `base_dir` and read only inside it and the asset roots; tinygltf's
+// warnings become ctx's, its error a failure. Each image is charged to `ledger` by its header
+// (times demand's copies) before it is decoded; images demand gives no copies stay undecoded.
 void parseWithTinygltf(LoadContext& ctx, const std::uint8_t* data, std::size_t size, bool is_glb,
-                       const std::string& base_dir);
+                       const std::string& base_dir, const SceneDemand& demand,
+                       MemoryLedger& ledger);
 
 }  // namespace skin::gltf

@@ -5,7 +5,9 @@
 #include <cstring>
 #include <set>
 #include <string>
+#include <vector>
 
+#include "scene/gltf/asset_paths.hpp"
 #include "scene/gltf/file_io.hpp"
 
 namespace skin::gltf {
@@ -116,6 +118,30 @@ void checkImageViews(const LoadContext& ctx, const json& doc) {
   }
 }
 
+// Buffer and image URIs, before tinygltf reads anything they name (see "Files outside the
+// model's folder" in gltf_loader.hpp).
+void checkUris(const LoadContext& ctx, const json& doc, const std::string& base_dir) {
+  const std::vector<std::string> allowed = allowedFolders(base_dir, ctx.options.asset_roots);
+  for (const std::string key : {"buffers", "images"}) {
+    const auto list = doc.find(key);
+    if (list == doc.end() || !list->is_array()) continue;
+    for (std::size_t i = 0; i < list->size(); ++i) {
+      const json* uri = member(&(*list)[i], "uri");
+      if (!uri || !uri->is_string()) continue;
+      const std::string& text = uri->get_ref<const std::string&>();
+      const std::string shown = text.size() > 80 ? text.substr(0, 80) + "..." : text;
+      const std::string where =
+          (key == "buffers" ? "buffer " : "image ") + std::to_string(i) + ": URI '" + shown + "' ";
+      std::string why;
+      if (text.rfind("data:", 0) == 0) {
+        if (!dataUriDecodes(text, &why)) ctx.fail(where + why);
+        continue;
+      }
+      if (!resolveRelativeUri(text, base_dir, allowed, &why)) ctx.fail(where + why);
+    }
+  }
+}
+
 }  // namespace
 
 int jsonDepth(const char* text, std::size_t size) {
@@ -140,13 +166,15 @@ int jsonDepth(const char* text, std::size_t size) {
   return max_depth;
 }
 
-Input prescan(const LoadContext& ctx, const std::uint8_t* data, std::size_t size) {
+Input prescan(const LoadContext& ctx, const std::uint8_t* data, std::size_t size,
+              const std::string& base_dir, MemoryLedger& ledger) {
   Input in;
   if (size == 0) ctx.fail("file is empty");
   if (size > ctx.options.max_file_bytes) {
     ctx.fail("file is " + std::to_string(size) + " bytes, over the limit of " +
              std::to_string(ctx.options.max_file_bytes));
   }
+  ledger.charge("the file itself (" + std::to_string(size) + " bytes)", size);
   if (size >= 4 && std::memcmp(data, "glTF", 4) == 0) {
     in.is_glb = true;
     if (size < 20) {
@@ -169,7 +197,9 @@ Input prescan(const LoadContext& ctx, const std::uint8_t* data, std::size_t size
     }
     in.json_text = reinterpret_cast<const char*>(data + 20);
     in.json_size = json_len;
-    const std::size_t bin_at = 20 + ((static_cast<std::size_t>(json_len) + 3) & ~std::size_t{3});
+    // In 64 bits: json_len + 3 wraps a 32-bit size_t when json_len is near 4 GiB.
+    const std::uint64_t bin_at =
+        20 + ((static_cast<std::uint64_t>(json_len) + 3) & ~std::uint64_t{3});
     if (bin_at + 8 <= length && readU32(data + bin_at + 4) == 0x004E4942u) {
       const std::uint32_t bin_len = readU32(data + bin_at);
       if (bin_len > length - bin_at - 8) {
@@ -190,6 +220,8 @@ Input prescan(const LoadContext& ctx, const std::uint8_t* data, std::size_t size
   if (jsonDepth(in.json_text, in.json_size) > kMaxJsonDepth) {
     ctx.fail("JSON nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
   }
+  ledger.charge("the JSON (" + std::to_string(in.json_size) + " bytes) as parsed trees",
+                parsedJsonBytes(jsonTextShape(in.json_text, in.json_size)));
   try {
     in.doc = json::parse(in.json_text, in.json_text + in.json_size);
   } catch (const json::exception& e) {
@@ -204,6 +236,8 @@ Input prescan(const LoadContext& ctx, const std::uint8_t* data, std::size_t size
   checkRequiredExtensions(ctx, in.doc);
   checkDeclaredSizes(ctx, in);
   checkImageViews(ctx, in.doc);
+  checkUris(ctx, in.doc, base_dir);
+  in.demand = chargeScene(ctx, in.doc, ledger);
   return in;
 }
 

@@ -18,13 +18,13 @@
 #include "scene/gltf/accessors.hpp"
 #include "scene/gltf/file_io.hpp"
 #include "scene/gltf/materials.hpp"
+#include "scene/gltf/prescan.hpp"
 #include "scene/mesh_tools.hpp"
 
 namespace skin::gltf {
 
 namespace {
 
-constexpr int kMaxNodeDepth = 64;
 constexpr std::size_t kMaxNodeVisits = 100000;
 
 struct Instance {

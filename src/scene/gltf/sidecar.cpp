@@ -7,7 +7,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "base/checked_arithmetic.hpp"
 #include "base/image_io.hpp"
+#include "scene/gltf/asset_paths.hpp"
 #include "scene/gltf/file_io.hpp"
 #include "scene/gltf/prescan.hpp"
 
@@ -99,10 +101,27 @@ Sidecar parseSidecar(const std::string& path, const LoadOptions& options,
   return sc;
 }
 
-SidecarApplier::SidecarApplier(Sidecar sidecar, const LoadOptions& options)
+namespace {
+
+std::uint64_t imageBytes(int width, int height, int channels) {
+  return checkedMul<std::uint64_t>(
+             checkedMul<std::uint64_t>(static_cast<std::uint64_t>(std::max(width, 0)),
+                                       static_cast<std::uint64_t>(std::max(height, 0))),
+             static_cast<std::uint64_t>(std::max(channels, 1)))
+      .value_or(std::numeric_limits<std::uint64_t>::max());
+}
+
+}  // namespace
+
+SidecarApplier::SidecarApplier(Sidecar sidecar, const LoadOptions& options, MemoryLedger* ledger)
     : sidecar_(std::move(sidecar)),
       max_file_bytes_(options.max_file_bytes),
-      max_image_pixels_(options.max_image_pixels) {}
+      max_image_pixels_(options.max_image_pixels),
+      ledger_(ledger) {
+  if (!sidecar_.path.empty()) {
+    allowed_folders_ = allowedFolders(dirName(sidecar_.path), options.asset_roots);
+  }
+}
 
 const Image& SidecarApplier::loadImage(const std::string& relative, const std::string& what,
                                        bool flip_y) {
@@ -115,6 +134,11 @@ const Image& SidecarApplier::loadImage(const std::string& relative, const std::s
   const auto sfail = [&](const std::string& msg) -> void {
     throw InputError(sidecar_.path + ": " + what + ": " + msg);
   };
+  std::string resolved;
+  if (!confinedPath(path, allowed_folders_, &resolved)) {
+    sfail("'" + relative + "' resolves to '" + resolved + "', outside the side-car's folder '" +
+          allowed_folders_[0] + "' (--asset-root DIR allows another folder)");
+  }
   if (!readFileCapped(path, max_file_bytes_, &bytes, &why)) {
     sfail("cannot read '" + relative + "' (" + why + ")");
   }
@@ -131,6 +155,9 @@ const Image& SidecarApplier::loadImage(const std::string& relative, const std::s
     sfail("'" + relative + "' is over the limit of " + std::to_string(max_image_pixels_) +
           " pixels");
   }
+  ledger_->charge(sidecar_.path + " " + what + " '" + relative + "' (" +
+                      std::to_string(header.width) + "x" + std::to_string(header.height) + ")",
+                  imageBytes(header.width, header.height, header.channels));
   DecodedImage decoded;
   if (!decodePngOrJpeg(bytes.data(), bytes.size(), 0, &decoded, &why)) {
     sfail("cannot decode '" + relative + "' (" + why + ")");
@@ -154,8 +181,12 @@ const Image& SidecarApplier::loadImage(const std::string& relative, const std::s
 
 void SidecarApplier::applyEntry(const SidecarEntry& e, const std::string& what, SceneObject& obj) {
   if (e.role) obj.role = *e.role;
+  // Each object holds its own copy of the image: charged before it is copied.
   const auto image = [&](const std::string& file, const char* key) -> const Image& {
-    return loadImage(file, what + " " + key, e.flip_y);
+    const Image& img = loadImage(file, what + " " + key, e.flip_y);
+    ledger_->charge(sidecar_.path + " " + what + " " + key + " copied into an object",
+                    imageBytes(img.width, img.height, img.channels));
+    return img;
   };
   if (e.base_color) obj.material.base_color = image(*e.base_color, "base_color");
   if (e.normal) obj.material.normal_map = image(*e.normal, "normal");

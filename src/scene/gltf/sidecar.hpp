@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "scene/gltf/memory_budget.hpp"
 #include "scene/gltf_loader.hpp"
 #include "scene/scene.hpp"
 
@@ -31,10 +32,12 @@ Sidecar parseSidecar(const std::string& path, const LoadOptions& options,
                      std::vector<std::string>* warnings);
 
 // Applies a side-car's entries to the objects of one load, decoding each image once, and
-// remembers which entries matched so the ones that matched nothing can be reported.
+// remembers which entries matched so the ones that matched nothing can be reported. Image
+// paths must lie in the side-car's folder or the asset roots (after symlinks); each image is
+// charged to `ledger` by its header before it is decoded, and again for each object's copy.
 class SidecarApplier {
  public:
-  SidecarApplier(Sidecar sidecar, const LoadOptions& options);
+  SidecarApplier(Sidecar sidecar, const LoadOptions& options, MemoryLedger* ledger);
 
   // The "meshes" entries "*" then `mesh_name`, then the "materials" entries "*" then the
   // object's material name: a later entry overrides what an earlier one set.
@@ -50,6 +53,8 @@ class SidecarApplier {
   Sidecar sidecar_;
   std::size_t max_file_bytes_;
   std::size_t max_image_pixels_;
+  std::vector<std::string> allowed_folders_;
+  MemoryLedger* ledger_;
   std::map<std::string, Image> images_;  // by path, "flipped:" prefixed when flipped
   std::set<std::string> used_keys_;      // "meshes/<name>", "materials/<name>"
 };
