@@ -1,8 +1,19 @@
 // Board config files: every shipped file validates, each kind of bad input gets its one-line
 // message, presets map into RenderSettings and are lowered to what the live GPU allows.
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/socket.h>
+#include <sys/stat.h>
+#include <sys/sysmacros.h>
+#include <sys/un.h>
+#include <unistd.h>
 
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
+#include <future>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -48,6 +59,15 @@ std::string errorOfText(const std::string& text) {
     return e.what();
   }
   return "(no error)";
+}
+
+// A GPU's limits without multisampling: GL_MAX_SAMPLES unknown, so msaa_samples is not fitted.
+GpuLimits limitsOf(int max_texture_size, bool float_render_targets, const std::string& renderer) {
+  GpuLimits limits;
+  limits.max_texture_size = max_texture_size;
+  limits.float_render_targets = float_render_targets;
+  limits.renderer = renderer;
+  return limits;
 }
 
 std::string readFile(const std::string& path) {
@@ -135,6 +155,158 @@ TEST(ResolveBoard, MissingFileNamesIt) {
 
 TEST(ListBoardFiles, UnreadableFolderIsAConfigError) {
   EXPECT_THROW(listBoardFiles("/no/such/folder"), ConfigError);
+}
+
+// --- Files that are not board files: refused by kind, before anything is read. --------------
+// A kiosk re-reads its board file on SIGHUP, so whatever the path names (a FIFO, /dev/zero, a
+// file that never ends, 200,000 '[') must cost one line and no time or memory to speak of.
+
+class BoardFile : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() /
+           ("skin-board-file-" + std::to_string(::getpid()) + "-" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+
+  void write(const std::string& name, const std::string& text) const {
+    std::ofstream(path(name), std::ios::binary) << text;
+  }
+
+  // loadBoardConfig() on another thread, given `timeout` to answer: a reader that blocks fails
+  // the test instead of hanging it.
+  static std::string loadError(const std::string& file,
+                               std::chrono::milliseconds timeout = std::chrono::seconds(10)) {
+    auto answer = std::async(std::launch::async, [file]() -> std::string {
+      try {
+        loadBoardConfig(file);
+      } catch (const ConfigError& e) {
+        return e.what();
+      }
+      return "(no error)";
+    });
+    if (answer.wait_for(timeout) != std::future_status::ready) {
+      // A FIFO's blocked reader is released by a writer that comes and goes.
+      const int writer = ::open(file.c_str(), O_WRONLY | O_NONBLOCK);
+      if (writer >= 0) ::close(writer);
+      answer.wait();
+      return "(blocked for longer than the timeout)";
+    }
+    return answer.get();
+  }
+
+  std::filesystem::path dir_;
+};
+
+TEST_F(BoardFile, FifoIsRefusedWithoutWaitingForAWriter) {
+  ASSERT_EQ(::mkfifo(path("board.json").c_str(), 0600), 0) << std::strerror(errno);
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_EQ(loadError(path("board.json")),
+            path("board.json") + ": cannot read board config: a FIFO, not a regular file");
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(1));
+}
+
+TEST_F(BoardFile, SymlinkToDevZeroIsRefusedAsTheDeviceItNames) {
+  std::filesystem::create_symlink("/dev/zero", path("board.json"));
+  EXPECT_EQ(loadError(path("board.json")),
+            path("board.json") +
+                ": cannot read board config: resolves to /dev/zero, a character device, not a "
+                "regular file");
+}
+
+TEST_F(BoardFile, DirectoryIsRefused) {
+  std::filesystem::create_directories(path("board.json"));
+  EXPECT_EQ(loadError(path("board.json")),
+            path("board.json") + ": cannot read board config: a directory, not a regular file");
+}
+
+TEST_F(BoardFile, SocketIsRefusedByKind) {
+  const int server = ::socket(AF_UNIX, SOCK_STREAM, 0);
+  ASSERT_GE(server, 0) << std::strerror(errno);
+  sockaddr_un address{};
+  address.sun_family = AF_UNIX;
+  const std::string socket_path = path("board.json");
+  ASSERT_LT(socket_path.size(), sizeof address.sun_path);
+  std::strcpy(address.sun_path, socket_path.c_str());
+  ASSERT_EQ(::bind(server, reinterpret_cast<const sockaddr*>(&address), sizeof address), 0)
+      << std::strerror(errno);
+  ASSERT_EQ(::listen(server, 1), 0);
+  EXPECT_EQ(loadError(socket_path),
+            socket_path + ": cannot read board config: a socket, not a regular file");
+  ::close(server);
+}
+
+// A block device node is made where the test may (root with CAP_MKNOD); it is only stat()ed.
+TEST_F(BoardFile, BlockDeviceIsRefusedByKind) {
+  if (::mknod(path("board.json").c_str(), S_IFBLK | 0600, makedev(7, 0)) != 0) {
+    GTEST_SKIP() << "cannot make a block device node here (" << std::strerror(errno) << ")";
+  }
+  EXPECT_EQ(loadError(path("board.json")),
+            path("board.json") + ": cannot read board config: a block device, not a regular file");
+}
+
+TEST_F(BoardFile, RelativeSymlinkToARegularFileIsFollowed) {
+  write("real.json", genericMesa().dump(2));
+  std::filesystem::create_symlink("real.json", path("board.json"));
+  const BoardConfig b = loadBoardConfig(path("board.json"));
+  EXPECT_EQ(b.name, "generic-mesa");
+  EXPECT_EQ(b.source, path("board.json"));
+}
+
+// The cap is exact: a board padded to 1 MiB with spaces loads, one byte more is refused before a
+// byte is read.
+TEST_F(BoardFile, SizeCapIsOneMebibyteExactly) {
+  const std::string board = genericMesa().dump(2);
+  ASSERT_EQ(kMaxBoardFileBytes, 1048576u);
+  write("full.json", board + std::string(kMaxBoardFileBytes - board.size(), ' '));
+  EXPECT_EQ(loadBoardConfig(path("full.json")).name, "generic-mesa");
+  write("over.json", board + std::string(kMaxBoardFileBytes - board.size() + 1, ' '));
+  EXPECT_EQ(loadError(path("over.json")),
+            path("over.json") +
+                ": cannot read board config: 1048577 bytes, over the 1 MiB limit for a board "
+                "file");
+}
+
+// A regular file whose size says 0 and whose reads never end: /proc/self/pagemap gives 8 bytes
+// for every page of the address space. The cap holds while reading, not only at fstat().
+TEST_F(BoardFile, FileThatGrowsWhileReadIsCutAtTheCap) {
+  const std::string file = "/proc/self/pagemap";
+  struct stat info {};
+  if (::stat(file.c_str(), &info) != 0 || info.st_size != 0 || ::access(file.c_str(), R_OK) != 0) {
+    GTEST_SKIP() << file << " is not a readable regular file of size 0 here";
+  }
+  EXPECT_EQ(loadError(file), file +
+                                 ": cannot read board config: grew past the 1 MiB limit for a "
+                                 "board file while being read");
+}
+
+// Nesting is refused as the 33rd level opens: 32 levels parse (and then fail the schema).
+TEST_F(BoardFile, NestingCapIsThirtyTwoLevels) {
+  ASSERT_EQ(kMaxBoardJsonDepth, 32);
+  auto nested = [](int arrays) {
+    return "{\"name\": " + std::string(arrays, '[') + std::string(arrays, ']') + "}";
+  };
+  EXPECT_EQ(errorOfText(nested(31)).rfind("bad.json: name: expected a string, got an array [[[", 0),
+            0u);
+  EXPECT_EQ(errorOfText(nested(32)),
+            "bad.json: JSON nests arrays and objects deeper than 32 levels (the limit for this "
+            "file)");
+}
+
+TEST_F(BoardFile, TwoHundredThousandOpenBracketsAreRefusedAtOnce) {
+  write("board.json", std::string(200000, '['));
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_EQ(loadError(path("board.json")),
+            path("board.json") +
+                ": JSON nests arrays and objects deeper than 32 levels (the limit for this "
+                "file)");
+  // Before the cap this took 30 s and 7.6 GB (the paths of n levels hold n² characters).
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(1));
 }
 
 // --- One test per kind of bad input, each checking the whole one-line message. ---------------
@@ -398,14 +570,14 @@ TEST(ApplyPreset, EveryPresetValueReachesRenderSettings) {
 TEST(FitToLimits, PresetThatFitsIsUnchanged) {
   QualityPreset p = resolveBoardConfig("generic-mesa").preset("high");
   const QualityPreset before = p;
-  EXPECT_TRUE(fitPresetToLimits(&p, {16384, true, "llvmpipe"}).empty());
+  EXPECT_TRUE(fitPresetToLimits(&p, limitsOf(16384, true, "llvmpipe")).empty());
   EXPECT_EQ(p.light_map_size, before.light_map_size);
   EXPECT_EQ(p.shadow_map_size, before.shadow_map_size);
 }
 
 TEST(FitToLimits, MapsLargerThanMaxTextureSizeAreLoweredWithOneLineEach) {
   QualityPreset p = resolveBoardConfig("jetson-orin-nano").preset("ultra");
-  const std::vector<std::string> w = fitPresetToLimits(&p, {4096, true, "V3D 4.2"});
+  const std::vector<std::string> w = fitPresetToLimits(&p, limitsOf(4096, true, "V3D 4.2"));
   ASSERT_EQ(w.size(), 1u);
   EXPECT_EQ(w[0],
             "preset 'ultra': light_map_size lowered from 8192 to 4096: GL_MAX_TEXTURE_SIZE is "
@@ -416,7 +588,7 @@ TEST(FitToLimits, MapsLargerThanMaxTextureSizeAreLoweredWithOneLineEach) {
 
 TEST(FitToLimits, NonPowerOfTwoLimitRoundsDown) {
   QualityPreset p = resolveBoardConfig("generic-mesa").preset("high");
-  const std::vector<std::string> w = fitPresetToLimits(&p, {1500, true, ""});
+  const std::vector<std::string> w = fitPresetToLimits(&p, limitsOf(1500, true, ""));
   ASSERT_EQ(w.size(), 1u);
   EXPECT_EQ(p.light_map_size, 1024);
   EXPECT_EQ(p.shadow_map_size, 1024);
@@ -427,7 +599,7 @@ TEST(FitToLimits, NonPowerOfTwoLimitRoundsDown) {
 
 TEST(FitToLimits, Rgba16fWithoutFloatTargetsFallsToRgba8) {
   BoardConfig b = resolveBoardConfig("rk3588");
-  const std::vector<std::string> w = fitBoardToLimits(&b, {16384, false, "Mali-G610"});
+  const std::vector<std::string> w = fitBoardToLimits(&b, limitsOf(16384, false, "Mali-G610"));
   ASSERT_EQ(w.size(), 1u);
   EXPECT_EQ(w[0],
             "board 'rk3588': light_map_format lowered from rgba16f to rgba8: RGBA16F is not "
@@ -438,12 +610,12 @@ TEST(FitToLimits, Rgba16fWithoutFloatTargetsFallsToRgba8) {
 
 TEST(FitToLimits, AutoFormatIsTheRenderersChoiceNotAWarning) {
   BoardConfig b = resolveBoardConfig("generic-mesa");
-  EXPECT_TRUE(fitBoardToLimits(&b, {16384, false, "llvmpipe"}).empty());
+  EXPECT_TRUE(fitBoardToLimits(&b, limitsOf(16384, false, "llvmpipe")).empty());
 }
 
 TEST(FitToLimits, BoardFitLowersEveryPreset) {
   BoardConfig b = resolveBoardConfig("jetson-orin-nano");
-  const std::vector<std::string> w = fitBoardToLimits(&b, {2048, true, "x"});
+  const std::vector<std::string> w = fitBoardToLimits(&b, limitsOf(2048, true, "x"));
   for (const QualityPreset& p : b.presets) {
     EXPECT_LE(p.light_map_size, 2048) << p.name;
     EXPECT_LE(p.shadow_map_size, 2048) << p.name;
@@ -523,7 +695,7 @@ TEST(FitToLimits, MsaaIsLoweredToWhatTheColourFormatTakes) {
   EXPECT_EQ(b.msaa_samples, 4);
   // Limits that do not know the sample counts leave the board as it is.
   b.msaa_samples = 16;
-  EXPECT_TRUE(fitBoardToLimits(&b, {16384, true, "x"}).empty());
+  EXPECT_TRUE(fitBoardToLimits(&b, limitsOf(16384, true, "x")).empty());
   EXPECT_EQ(b.msaa_samples, 16);
 }
 

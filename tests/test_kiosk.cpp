@@ -2,10 +2,13 @@
 // soak with preset switches and LOD crossings grows neither GL objects nor resident memory;
 // an unwritable dump directory costs one warning and no frames; SIGTERM ends the loop after
 // the frame with everything released; SIGHUP re-reads the board file at the next frame, and a
-// broken file costs one warning and changes nothing.
+// broken file (or a FIFO, /dev/zero, 200,000 '[', memory running out) costs one warning and
+// changes nothing; whatever a frame, a dump or a reload throws is counted by kind and the loop
+// goes on, and only a recovery that fails three times in a row ends it with exit code 1.
 #include <gtest/gtest.h>
 
 #include <dlfcn.h>
+#include <fcntl.h>
 #include <signal.h>
 #include <sys/mount.h>
 #include <sys/stat.h>
@@ -21,6 +24,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <new>
+#include <stdexcept>
 #include <thread>
 
 #include "base/image_io.hpp"
@@ -94,6 +99,125 @@ TEST(FrameTimeHistogram, PercentilesAreBinUpperEdges) {
   EXPECT_NEAR(h.percentileMs(0.99), 99.0, 1e-9);
   h.clear();
   EXPECT_EQ(h.percentileMs(0.5), 0.0);
+}
+
+// --- The error log's rate limit (no GL) ------------------------------------------------------
+
+TEST(KioskErrorLog, OneLinePerKindPerPeriodWhileTheCountGrows) {
+  KioskErrorLog errors(60.0);
+  const std::string first = errors.record(KioskErrorKind::kDump, "dump failed", 0.0);
+  EXPECT_EQ(first, "dump failed [dump errors: 1; at most one line of a kind per 60 s]");
+  EXPECT_EQ(errors.record(KioskErrorKind::kDump, "dump failed", 30.0), "");
+  EXPECT_EQ(errors.record(KioskErrorKind::kDump, "dump failed", 59.9), "");
+  // Another kind has its own period.
+  EXPECT_NE(errors.record(KioskErrorKind::kGl, "GL error", 59.9), "");
+  EXPECT_EQ(errors.record(KioskErrorKind::kDump, "dump failed", 60.0),
+            "dump failed [dump errors: 4, 2 not logged since the last line; at most one line of "
+            "a kind per 60 s]");
+  EXPECT_EQ(errors.count(KioskErrorKind::kDump), 4);
+  EXPECT_EQ(errors.count(KioskErrorKind::kGl), 1);
+  EXPECT_EQ(errors.count(KioskErrorKind::kReload), 0);
+  // A request a person made is answered every time, and restarts the period.
+  EXPECT_NE(errors.record(KioskErrorKind::kReload, "SIGHUP: bad", 61.0, true), "");
+  EXPECT_NE(errors.record(KioskErrorKind::kReload, "SIGHUP: bad", 61.5, true), "");
+  EXPECT_EQ(errors.record(KioskErrorKind::kReload, "SIGHUP: out of memory", 62.0), "");
+  EXPECT_EQ(errors.count(KioskErrorKind::kReload), 3);
+}
+
+TEST(KioskErrorLog, KindsHaveTheStatsFilesNames) {
+  EXPECT_STREQ(kioskErrorKindName(KioskErrorKind::kGl), "gl");
+  EXPECT_STREQ(kioskErrorKindName(KioskErrorKind::kPlatform), "platform");
+  EXPECT_STREQ(kioskErrorKindName(KioskErrorKind::kDump), "dump");
+  EXPECT_STREQ(kioskErrorKindName(KioskErrorKind::kReload), "reload");
+  EXPECT_STREQ(kioskErrorKindName(KioskErrorKind::kOther), "other");
+}
+
+// --- Dumps on a disk that fills up (no GL) ----------------------------------------------------
+
+class FrameDumperTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("skin-dumper-" + std::to_string(getpid()) + "-" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::vector<std::string> files() const {
+    std::vector<std::string> names;
+    for (const auto& entry : fs::directory_iterator(dir_))
+      names.push_back(entry.path().filename().string());
+    std::sort(names.begin(), names.end());
+    return names;
+  }
+
+  fs::path dir_;
+  std::vector<std::uint8_t> rgba_ = std::vector<std::uint8_t>(4 * 4 * 4, 200);
+};
+
+// The write fails as a full disk does (errno ENOSPC) while `full` is set.
+TEST_F(FrameDumperTest, FailedWriteRemovesTheOldestDumpBeforeTheNextWrite) {
+  bool full = false;
+  int refused_writes = 0;
+  FrameDumper dumper(dir_.string(), 1000, [&](int fd, const void* bytes, std::size_t size) {
+    if (full) {
+      ++refused_writes;
+      errno = ENOSPC;
+      return static_cast<ssize_t>(-1);
+    }
+    return ::write(fd, bytes, size);
+  });
+  for (int f = 0; f < 3; ++f) EXPECT_EQ(dumper.dump(f, 4, 4, rgba_), "");
+  full = true;
+  // Frame 3: the write fails, frame 0 goes, the retry fails too: one warning, naming ENOSPC.
+  const std::string warning = dumper.dump(3, 4, 4, rgba_);
+  EXPECT_NE(warning.find("removing this run's oldest dumps to make room"), std::string::npos)
+      << warning;
+  EXPECT_NE(warning.find(std::strerror(ENOSPC)), std::string::npos) << warning;
+  EXPECT_EQ(refused_writes, 2);
+  EXPECT_EQ(files(), (std::vector<std::string>{"frame-00000001.png", "frame-00000002.png"}));
+  // Frame 4: frame 1 goes before the write; the newest whole frame (2) always stays.
+  EXPECT_EQ(dumper.dump(4, 4, 4, rgba_), "");  // warned once
+  EXPECT_EQ(files(), (std::vector<std::string>{"frame-00000002.png"}));
+  full = false;
+  EXPECT_EQ(dumper.dump(5, 4, 4, rgba_), "");
+  EXPECT_EQ(files(), (std::vector<std::string>{"frame-00000002.png", "frame-00000005.png"}));
+  EXPECT_EQ(dumper.written(), 4);
+  EXPECT_EQ(dumper.failed(), 2);
+  EXPECT_EQ(dumper.evicted(), 2);
+  EXPECT_FALSE(dumper.failing());
+}
+
+// A write that fails once is retried at once after the oldest dump goes: no frame is lost.
+TEST_F(FrameDumperTest, OneFailedWriteCostsTheOldestDumpAndNoFrame) {
+  int refuse_next = 0;
+  FrameDumper dumper(dir_.string(), 1000, [&](int fd, const void* bytes, std::size_t size) {
+    if (refuse_next > 0) {
+      --refuse_next;
+      errno = EIO;  // any write error, not only ENOSPC
+      return static_cast<ssize_t>(-1);
+    }
+    return ::write(fd, bytes, size);
+  });
+  for (int f = 0; f < 2; ++f) EXPECT_EQ(dumper.dump(f, 4, 4, rgba_), "");
+  refuse_next = 1;
+  EXPECT_NE(dumper.dump(2, 4, 4, rgba_).find("to make room"), std::string::npos);
+  EXPECT_EQ(files(), (std::vector<std::string>{"frame-00000001.png", "frame-00000002.png"}));
+  EXPECT_EQ(dumper.written(), 3);
+  EXPECT_EQ(dumper.failed(), 0);
+  EXPECT_EQ(dumper.evicted(), 1);
+}
+
+// A folder that is gone is not a disk that is full: nothing is removed for it.
+TEST_F(FrameDumperTest, OpenFailureRemovesNothing) {
+  FrameDumper dumper(dir_.string(), 1000);
+  EXPECT_EQ(dumper.dump(0, 4, 4, rgba_), "");
+  FrameDumper elsewhere((dir_ / "gone").string(), 1000);
+  EXPECT_NE(elsewhere.dump(1, 4, 4, rgba_).find("open failed"), std::string::npos);
+  EXPECT_EQ(elsewhere.evicted(), 0);
+  EXPECT_EQ(files(), (std::vector<std::string>{"frame-00000000.png"}));
 }
 
 // --- The headless loop (GL) ----------------------------------------------------------------
@@ -311,6 +435,17 @@ TEST_F(KioskTest, SoakGrowsNeitherGlObjectsNorResidentMemory) {
       report.p99_ms);
 }
 
+int linesContaining(const std::vector<std::string>& lines, const std::string& text) {
+  return static_cast<int>(std::count_if(lines.begin(), lines.end(), [&](const std::string& l) {
+    return l.find(text) != std::string::npos;
+  }));
+}
+
+nlohmann::json readJsonFile(const fs::path& path) {
+  std::ifstream in(path.string());
+  return nlohmann::json::parse(in);
+}
+
 int dumpWarnings(const std::vector<std::string>& lines) {
   int n = 0;
   for (const auto& l : lines) n += l.find("--dump-every") != std::string::npos;
@@ -357,7 +492,8 @@ TEST_F(KioskTest, DumpDirectoryReplacedMidRunWarnsOnceAndKeepsRendering) {
   EXPECT_EQ(pngs, 10);
 }
 
-// A full disk: a 48 KiB tmpfs (skipped where mounting is not allowed).
+// A full disk: a 48 KiB tmpfs (skipped where mounting is not allowed; the test after it fills
+// a disk through the write hook everywhere).
 TEST_F(KioskTest, FullDiskWarnsOnceAndKeepsCompleteFrames) {
   const fs::path mount_point = dir_ / "tiny";
   fs::create_directories(mount_point);
@@ -377,7 +513,7 @@ TEST_F(KioskTest, FullDiskWarnsOnceAndKeepsCompleteFrames) {
   const int code = runKioskLoop(o, hooks, &report);
   int pngs = 0, invalid = 0, temporaries = 0;
   for (const auto& entry : fs::directory_iterator(mount_point)) {
-    if (entry.path().extension() == ".tmp") {
+    if (entry.path().filename().string().front() == '.') {  // ".frame-N.png.XXXXXX"
       ++temporaries;
       continue;
     }
@@ -385,13 +521,16 @@ TEST_F(KioskTest, FullDiskWarnsOnceAndKeepsCompleteFrames) {
     invalid += !validPng(entry.path(), &w, &h);
     ++pngs;
   }
+  const bool last_frame_there = fs::exists(mount_point / FrameDumper::fileName(39));
   umount(mount_point.c_str());
   ASSERT_EQ(code, 0);
   EXPECT_EQ(report.frames, 40);
-  EXPECT_EQ(dumpWarnings(lines), 1);
-  EXPECT_GT(report.dumps_written, 0);
-  EXPECT_GT(report.dumps_failed, 0);
-  EXPECT_EQ(pngs, report.dumps_written);
+  // The disk filled (dumps were removed to make room) and dumping resumed to the last frame.
+  EXPECT_GE(dumpWarnings(lines), 1);
+  EXPECT_GT(report.dumps_evicted, 0);
+  EXPECT_TRUE(last_frame_there);
+  EXPECT_EQ(report.dumps_written + report.dumps_failed, 40);
+  EXPECT_EQ(pngs, report.dumps_written - report.dumps_evicted);
   EXPECT_EQ(invalid, 0);
   EXPECT_EQ(temporaries, 0);
 }
@@ -414,6 +553,175 @@ TEST_F(KioskTest, KeepsOnlyTheLastKDumps) {
   std::sort(names.begin(), names.end());
   EXPECT_EQ(names, (std::vector<std::string>{"frame-00000006.png", "frame-00000008.png",
                                              "frame-00000010.png"}));
+}
+
+// A disk of room for about three frames, through the write hook: writes past it fail with
+// ENOSPC as a full file system's do.
+TEST_F(KioskTest, FullDiskThroughTheWriteHookRemovesOldDumpsAndDumpingResumes) {
+  KioskOptions o = smallKiosk();
+  o.quality = "low";
+  o.frames = 30;
+  o.dump_every = 1;
+  o.dump_dir = (dir_ / "dumps").string();
+  o.keep = 1000;  // --keep alone would never free anything
+  o.stats_json = (dir_ / "stats.json").string();
+  KioskHooks hooks;
+  std::vector<std::string> lines;
+  hooks.log = [&](const std::string& line) { lines.push_back(line); };
+  std::size_t capacity_bytes = 0;
+  int refused_writes = 0;
+  hooks.dump_write = [&](int fd, const void* bytes, std::size_t size) -> ssize_t {
+    std::size_t used = 0;  // every file in the folder, the temporary being written included
+    for (const auto& entry : fs::directory_iterator(dir_ / "dumps")) used += entry.file_size();
+    if (capacity_bytes == 0) capacity_bytes = size * 7 / 2;  // the first frame sets the size
+    if (used + size > capacity_bytes) {
+      ++refused_writes;
+      errno = ENOSPC;
+      return -1;
+    }
+    return ::write(fd, bytes, size);
+  };
+  KioskReport report;
+  ASSERT_EQ(runKioskLoop(o, hooks, &report), 0);
+  EXPECT_EQ(report.frames, 30);
+  EXPECT_GT(refused_writes, 0);
+  EXPECT_GT(report.dumps_evicted, 0);
+  EXPECT_EQ(report.dumps_written + report.dumps_failed, 30);
+  EXPECT_GE(report.dumps_written, 25);  // a frame is lost only when its retry fails too
+  int pngs = 0, temporaries = 0;
+  for (const auto& entry : fs::directory_iterator(dir_ / "dumps")) {
+    if (entry.path().filename().string().front() == '.') {
+      ++temporaries;
+      continue;
+    }
+    int w = 0, h = 0;
+    EXPECT_TRUE(validPng(entry.path(), &w, &h)) << entry.path();
+    ++pngs;
+  }
+  EXPECT_EQ(temporaries, 0);
+  EXPECT_EQ(pngs, report.dumps_written - report.dumps_evicted);
+  EXPECT_TRUE(fs::exists(dir_ / "dumps" / FrameDumper::fileName(29)));  // dumping resumed
+  EXPECT_EQ(linesContaining(lines, "to make room"), 1);
+  const nlohmann::json stats = readJsonFile(dir_ / "stats.json");
+  EXPECT_EQ(stats["dumps"]["evicted"], report.dumps_evicted);
+  EXPECT_EQ(stats["dumps"]["written"], report.dumps_written);
+}
+
+// glReadPixels failing under the dump (issue 15: it reached std::terminate): the dump is lost,
+// the context is rebuilt, the error counted as "dump", and the frames go on.
+TEST_F(KioskTest, DumpGlErrorIsCountedAndRenderingGoesOn) {
+  KioskOptions o = smallKiosk();
+  o.quality = "low";
+  o.frames = 20;
+  o.dump_every = 1;
+  o.dump_dir = (dir_ / "dumps").string();
+  o.keep = 100;
+  o.stats_json = (dir_ / "stats.json").string();
+  const int baseline = liveGlObjects();
+  KioskHooks hooks;
+  std::vector<std::string> lines;
+  hooks.log = [&](const std::string& line) { lines.push_back(line); };
+  hooks.before_dump = [&](std::int64_t f) {
+    if (f == 5 || f == 8) throw GlError("glReadPixels: GL_INVALID_OPERATION (injected)");
+  };
+  KioskReport report;
+  ASSERT_EQ(runKioskLoop(o, hooks, &report), 0);
+  EXPECT_EQ(report.frames, 20);
+  EXPECT_EQ(report.errors[static_cast<int>(KioskErrorKind::kDump)], 2);
+  EXPECT_EQ(report.errors[static_cast<int>(KioskErrorKind::kGl)], 0);
+  EXPECT_EQ(report.recoveries, 2);
+  EXPECT_EQ(report.dumps_written, 18);
+  EXPECT_FALSE(fs::exists(dir_ / "dumps" / FrameDumper::fileName(5)));
+  EXPECT_TRUE(fs::exists(dir_ / "dumps" / FrameDumper::fileName(6)));
+  EXPECT_TRUE(fs::exists(dir_ / "dumps" / FrameDumper::fileName(19)));
+  // Two errors within a minute: one line, the count in the stats.
+  EXPECT_EQ(linesContaining(lines, "dump: GL error: glReadPixels"), 1);
+  const nlohmann::json stats = readJsonFile(dir_ / "stats.json");
+  EXPECT_EQ(stats["errors"]["dump"], 2);
+  EXPECT_EQ(stats["errors"]["gl"], 0);
+  EXPECT_EQ(stats["recoveries"], 2);
+  EXPECT_EQ(liveGlObjects(), baseline);
+}
+
+// Not a GL error: a frame that throws std::runtime_error or std::bad_alloc is counted as
+// "other", the context rebuilt, and the loop goes on.
+TEST_F(KioskTest, AnyExceptionFromAFrameIsCountedAndTheLoopGoesOn) {
+  KioskOptions o = smallKiosk();
+  o.quality = "low";
+  o.frames = 20;
+  KioskHooks hooks;
+  std::vector<std::string> lines;
+  hooks.log = [&](const std::string& line) { lines.push_back(line); };
+  int thrown = 0;
+  hooks.before_frame = [&](std::int64_t f) {
+    if (f == 4 && thrown == 0) {
+      ++thrown;
+      throw std::runtime_error("injected: not a GL error");
+    }
+    if (f == 9 && thrown == 1) {
+      ++thrown;
+      throw std::bad_alloc();
+    }
+  };
+  KioskReport report;
+  ASSERT_EQ(runKioskLoop(o, hooks, &report), 0);
+  EXPECT_EQ(report.frames, 20);
+  EXPECT_EQ(report.errors[static_cast<int>(KioskErrorKind::kOther)], 2);
+  EXPECT_EQ(report.recoveries, 2);
+  EXPECT_EQ(linesContaining(lines, "injected: not a GL error"), 1);
+}
+
+// Recovery that fails three times in a row is the one way out with exit code 1; a recovery
+// that fails twice and then works is not.
+TEST_F(KioskTest, RecoveryThatFailsThreeTimesInARowExitsWithOne) {
+  KioskOptions o = smallKiosk();
+  o.quality = "low";
+  o.frames = 20;
+  o.stats_json = (dir_ / "stats.json").string();
+  const int baseline = liveGlObjects();
+  KioskHooks hooks;
+  std::vector<std::string> lines;
+  hooks.log = [&](const std::string& line) { lines.push_back(line); };
+  hooks.before_frame = [&](std::int64_t f) {
+    if (f == 3) throw GlError("injected: GL_CONTEXT_LOST");
+  };
+  int attempts = 0;
+  hooks.before_recovery = [&]() {
+    ++attempts;
+    throw PlatformError("eglCreateContext: EGL_BAD_ALLOC (injected)");
+  };
+  KioskReport report;
+  EXPECT_EQ(runKioskLoop(o, hooks, &report), 1);
+  EXPECT_EQ(report.frames, 3);
+  EXPECT_EQ(attempts, 3);
+  EXPECT_EQ(linesContaining(lines, "recovery failed: eglCreateContext: EGL_BAD_ALLOC"), 3);
+  EXPECT_EQ(linesContaining(lines, "giving up after 3 failed recoveries in a row"), 1);
+  EXPECT_EQ(report.errors[static_cast<int>(KioskErrorKind::kGl)], 1);
+  EXPECT_EQ(readJsonFile(dir_ / "stats.json")["errors"]["gl"], 1);
+  EXPECT_EQ(liveGlObjects(), baseline);
+}
+
+TEST_F(KioskTest, RecoveryThatFailsTwiceThenWorksGoesOn) {
+  KioskOptions o = smallKiosk();
+  o.quality = "low";
+  o.frames = 10;
+  KioskHooks hooks;
+  std::vector<std::string> lines;
+  hooks.log = [&](const std::string& line) { lines.push_back(line); };
+  int thrown = 0;
+  hooks.before_frame = [&](std::int64_t f) {
+    if (f == 3 && thrown++ == 0) throw GlError("injected: GL_CONTEXT_LOST");
+  };
+  int attempts = 0;
+  hooks.before_recovery = [&]() {
+    if (++attempts <= 2) throw PlatformError("eglCreateContext: EGL_BAD_ALLOC (injected)");
+  };
+  KioskReport report;
+  ASSERT_EQ(runKioskLoop(o, hooks, &report), 0);
+  EXPECT_EQ(report.frames, 10);
+  EXPECT_EQ(attempts, 3);
+  EXPECT_EQ(report.recoveries, 1);
+  EXPECT_EQ(linesContaining(lines, "recovery failed"), 2);
 }
 
 TEST_F(KioskTest, GlErrorRebuildsTheContextAndResumes) {
@@ -510,17 +818,6 @@ std::vector<std::string> warningLines(const std::vector<std::string>& lines) {
   return warnings;
 }
 
-int linesContaining(const std::vector<std::string>& lines, const std::string& text) {
-  return static_cast<int>(std::count_if(lines.begin(), lines.end(), [&](const std::string& l) {
-    return l.find(text) != std::string::npos;
-  }));
-}
-
-nlohmann::json readJsonFile(const fs::path& path) {
-  std::ifstream in(path.string());
-  return nlohmann::json::parse(in);
-}
-
 TEST_F(KioskTest, SighupRereadsTheBoardFileAtTheNextFrame) {
   writeBoard(switchlessBoard("low", 30));
   KioskOptions o = smallKiosk();
@@ -599,6 +896,98 @@ TEST_F(KioskTest, SighupWithABrokenBoardFileWarnsOnceAndKeepsTheBoardInUse) {
   const nlohmann::json stats = readJsonFile(dir_ / "stats.json");
   EXPECT_EQ(stats["target_fps"], 30);
   EXPECT_EQ(stats["preset"], "low");
+}
+
+// What an attacker (or an accident) can leave at the board file's path, each followed by a
+// SIGHUP: memory running out during the reload, a FIFO with no writer, a symlink to /dev/zero,
+// 200,000 '['. Each costs one warning and a count under errors.reload; the board in use keeps
+// rendering, and a good file after them is still picked up.
+TEST_F(KioskTest, SighupWithHostileBoardFilesKeepsRenderingAndCountsEach) {
+  writeBoard(switchlessBoard("low", 30));
+  KioskOptions o = smallKiosk();
+  o.frames = 40;
+  o.stats_json = (dir_ / "stats.json").string();
+  KioskSignalHandlers handlers;
+  SignalledRun run;
+  KioskHooks& hooks = run.hooks;
+  const fs::path board = dir_ / "board.json";
+  const fs::path fifo = dir_ / "board.fifo";
+  // Should the FIFO's reader block, a writer that comes and goes releases it (and the test
+  // fails on the time below) instead of hanging the run.
+  std::atomic<bool> done{false};
+  std::thread watchdog([&] {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (!done.load() && std::chrono::steady_clock::now() < deadline) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    if (done.load()) return;
+    const int writer = ::open(fifo.c_str(), O_WRONLY | O_NONBLOCK);
+    if (writer >= 0) ::close(writer);
+  });
+  hooks.before_reload = [&](std::int64_t f) {
+    if (f == 6) throw std::bad_alloc();
+  };
+  hooks.before_frame = [&](std::int64_t f) {
+    if (f == 5) {  // a good file whose reload runs out of memory
+      writeBoard(switchlessBoard("high", 30));
+      raise(SIGHUP);
+    }
+    if (f == 10) {
+      ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0) << std::strerror(errno);
+      fs::remove(board);
+      fs::create_symlink(fifo, board);
+      raise(SIGHUP);
+    }
+    if (f == 15) {
+      fs::remove(board);
+      fs::create_symlink("/dev/zero", board);
+      raise(SIGHUP);
+    }
+    if (f == 20) {
+      fs::remove(board);
+      writeBoardText(std::string(200000, '['));
+      raise(SIGHUP);
+    }
+    if (f == 30) {
+      writeBoard(switchlessBoard("medium", 30));
+      raise(SIGHUP);
+    }
+  };
+  const auto start = std::chrono::steady_clock::now();
+  KioskReport report;
+  const int code = runKioskLoop(o, hooks, &report);
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  done = true;
+  watchdog.join();
+  ASSERT_EQ(code, 0);
+  EXPECT_EQ(report.frames, 40);
+  EXPECT_EQ(report.recoveries, 0);
+  EXPECT_EQ(report.reloads, 1);
+  EXPECT_EQ(report.errors[static_cast<int>(KioskErrorKind::kReload)], 4);
+  ASSERT_EQ(run.presets.size(), 40u);
+  EXPECT_EQ(std::count(run.presets.begin(), run.presets.begin() + 31, "low"), 31);
+  EXPECT_EQ(std::count(run.presets.begin() + 31, run.presets.end(), "medium"), 9);
+  const auto warnings = warningLines(run.lines);
+  ASSERT_EQ(warnings.size(), 4u);
+  EXPECT_NE(warnings[0].find("SIGHUP: out of memory (std::bad_alloc)"), std::string::npos)
+      << warnings[0];
+  EXPECT_NE(warnings[1].find("resolves to " + fs::canonical(fifo).string() +
+                             ", a FIFO, not a regular file"),
+            std::string::npos)
+      << warnings[1];
+  EXPECT_NE(warnings[2].find("resolves to /dev/zero, a character device, not a regular file"),
+            std::string::npos)
+      << warnings[2];
+  EXPECT_NE(warnings[3].find("deeper than 32 levels"), std::string::npos) << warnings[3];
+  for (const auto& w : warnings) {
+    EXPECT_NE(w.find("keeping the board config in use"), std::string::npos) << w;
+  }
+  const nlohmann::json stats = readJsonFile(dir_ / "stats.json");
+  EXPECT_EQ(stats["errors"]["reload"], 4);
+  EXPECT_EQ(stats["reloads"], 1);
+  EXPECT_EQ(stats["preset"], "medium");
+  EXPECT_LT(wall_s, 30.0);  // 40 small frames; a blocked reload would hold it 60 s
 }
 
 // A reload that would leave --gpio-script with no switch to drive is refused whole: the

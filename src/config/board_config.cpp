@@ -1,9 +1,13 @@
 #include "config/board_config.hpp"
 
+#include <fcntl.h>
+#include <limits.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
-#include <fstream>
 #include <regex>
 #include <sstream>
 
@@ -208,7 +212,7 @@ std::vector<std::string> BoardConfig::presetNames() const {
 
 BoardConfig parseBoardConfig(const std::string& json_text, const std::string& source_name) {
   const SchemaReader r(source_name);
-  const Json root = parseRejectingDuplicates(json_text, r);
+  const Json root = parseRejectingDuplicates(json_text, r, kMaxBoardJsonDepth);
   r.requireObject(root, "");
   r.checkKeys(
       root, "",
@@ -298,13 +302,85 @@ BoardConfig parseBoardConfig(const std::string& json_text, const std::string& so
   return b;
 }
 
+namespace {
+
+// What a file is, for the refusal: "a FIFO", "a character device", ...
+const char* fileKindName(mode_t mode) {
+  if (S_ISDIR(mode)) return "a directory";
+  if (S_ISFIFO(mode)) return "a FIFO";
+  if (S_ISCHR(mode)) return "a character device";
+  if (S_ISBLK(mode)) return "a block device";
+  if (S_ISSOCK(mode)) return "a socket";
+  if (S_ISLNK(mode)) return "a symlink";
+  return "not a regular file";
+}
+
+// Closes the descriptor on every path out of readBoardFile().
+struct FileDescriptor {
+  int fd = -1;
+  ~FileDescriptor() {
+    if (fd >= 0) ::close(fd);
+  }
+};
+
+// The whole file, refusing whatever could block, never end or not fit (a FIFO with no writer,
+// /dev/zero, a file that keeps growing): one ConfigError line naming the path and the kind.
+std::string readBoardFile(const std::string& path) {
+  const std::string prefix = path + ": cannot read board config: ";
+  const std::string limit = std::to_string(kMaxBoardFileBytes / 1024 / 1024) + " MiB";
+  char resolved_buffer[PATH_MAX];
+  if (::realpath(path.c_str(), resolved_buffer) == nullptr) {
+    throw ConfigError(path + ": cannot open board config: " + std::strerror(errno));
+  }
+  const std::string resolved = resolved_buffer;
+  // Where a symlink pointed, so "a character device" is not read as the link itself.
+  struct stat link {};
+  const bool is_link = ::lstat(path.c_str(), &link) == 0 && S_ISLNK(link.st_mode);
+  const std::string via = is_link ? "resolves to " + resolved + ", " : "";
+  auto refuseKind = [&](mode_t mode) {
+    throw ConfigError(prefix + via + fileKindName(mode) + ", not a regular file");
+  };
+  // stat() first, because open() of a socket fails with ENXIO, which names no kind.
+  struct stat info {};
+  if (::stat(resolved.c_str(), &info) != 0) {
+    throw ConfigError(path + ": cannot open board config: " + std::strerror(errno));
+  }
+  if (!S_ISREG(info.st_mode)) refuseKind(info.st_mode);
+  // O_NONBLOCK: should a FIFO take the file's place after the stat(), open() and read() return
+  // at once instead of waiting for a writer; O_NOFOLLOW: nor may a symlink take it.
+  FileDescriptor file;
+  file.fd = ::open(resolved.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOFOLLOW);
+  if (file.fd < 0) throw ConfigError(path + ": cannot open board config: " + std::strerror(errno));
+  if (::fstat(file.fd, &info) != 0) throw ConfigError(prefix + "fstat: " + std::strerror(errno));
+  if (!S_ISREG(info.st_mode)) refuseKind(info.st_mode);
+  if (static_cast<std::uintmax_t>(info.st_size) > kMaxBoardFileBytes) {
+    throw ConfigError(prefix + via + std::to_string(info.st_size) + " bytes, over the " + limit +
+                      " limit for a board file");
+  }
+  // Reads go on past st_size until the text is over the cap, so a file that grows while it is
+  // read is seen rather than cut off or read forever; whole chunks, because some kernel files
+  // (/proc/self/pagemap) refuse reads that are not a multiple of their record.
+  std::string text;
+  text.reserve(static_cast<std::size_t>(info.st_size));
+  char chunk[64 * 1024];
+  while (text.size() <= kMaxBoardFileBytes) {
+    const ssize_t n = ::read(file.fd, chunk, sizeof chunk);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) throw ConfigError(prefix + "read: " + std::strerror(errno));
+    if (n == 0) break;
+    text.append(chunk, static_cast<std::size_t>(n));
+  }
+  if (text.size() > kMaxBoardFileBytes) {
+    throw ConfigError(prefix + via + "grew past the " + limit +
+                      " limit for a board file while being read");
+  }
+  return text;
+}
+
+}  // namespace
+
 BoardConfig loadBoardConfig(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError(path + ": cannot open board config: " + std::strerror(errno));
-  std::stringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw ConfigError(path + ": cannot read board config: " + std::strerror(errno));
-  return parseBoardConfig(text.str(), path);
+  return parseBoardConfig(readBoardFile(path), path);
 }
 
 void applyBoard(const BoardConfig& board, RenderSettings* settings) {

@@ -3,6 +3,7 @@
 // against a fixed schema; board_configs/README.md documents every key.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -93,8 +94,15 @@ struct BoardConfig {
   std::vector<std::string> presetNames() const;  // in file order
 };
 
+// A board file is re-read on every SIGHUP by a kiosk that must not stop, so what a file can
+// cost is capped before it is read: the shipped files are about 3 KiB and nest 4 levels deep.
+inline constexpr std::size_t kMaxBoardFileBytes = std::size_t{1} << 20;  // 1 MiB
+inline constexpr int kMaxBoardJsonDepth = 32;  // arrays and objects inside one another
+
 // Parses and validates; `source_name` is used in every error message.
 BoardConfig parseBoardConfig(const std::string& json_text, const std::string& source_name);
+// Resolves symlinks, then reads only a regular file (a FIFO, device, directory or socket is
+// refused by kind, and nothing blocks) of at most kMaxBoardFileBytes, also while it is read.
 BoardConfig loadBoardConfig(const std::string& path);
 
 // Board-wide values (output size, light-map format) and then the preset's values.

@@ -185,7 +185,7 @@ std::string SchemaReader::typeOf(const Json& j) {
   return "an object";
 }
 
-Json parseRejectingDuplicates(const std::string& text, const SchemaReader& reader) {
+Json parseRejectingDuplicates(const std::string& text, const SchemaReader& reader, int max_depth) {
   struct Level {
     bool is_object;
     std::string path;
@@ -199,12 +199,21 @@ Json parseRejectingDuplicates(const std::string& text, const SchemaReader& reade
     return parent.is_object ? SchemaReader::joinPath(parent.path, parent.last_key)
                             : parent.path + "[]";
   };
+  // Checked before the level's path is built: the paths of n nested arrays hold n² characters.
+  auto checkDepth = [&]() {
+    if (stack.size() >= static_cast<std::size_t>(max_depth)) {
+      reader.fail("", "JSON nests arrays and objects deeper than " + std::to_string(max_depth) +
+                          " levels (the limit for this file)");
+    }
+  };
   Json::parser_callback_t callback = [&](int, Json::parse_event_t event, Json& parsed) {
     switch (event) {
       case Json::parse_event_t::object_start:
+        checkDepth();
         stack.push_back({true, childPath(), {}, {}});
         break;
       case Json::parse_event_t::array_start:
+        checkDepth();
         stack.push_back({false, childPath(), {}, {}});
         break;
       case Json::parse_event_t::object_end:

@@ -77,7 +77,9 @@ class SchemaReader {
 };
 
 // nlohmann keeps the last of two equal keys silently; a file with a key written twice is almost
-// always an edit gone wrong, so it is rejected while parsing. Bad JSON fails through `reader`.
-Json parseRejectingDuplicates(const std::string& text, const SchemaReader& reader);
+// always an edit gone wrong, so it is rejected while parsing. Arrays and objects nested more than
+// `max_depth` deep are refused as they open, so the document built never holds more levels (a
+// file of 200,000 '[' costs what `max_depth` of them do). Bad JSON fails through `reader`.
+Json parseRejectingDuplicates(const std::string& text, const SchemaReader& reader, int max_depth);
 
 }  // namespace skin

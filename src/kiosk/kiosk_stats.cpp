@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 
 namespace skin {
@@ -35,6 +36,41 @@ double FrameTimeHistogram::percentileMs(double q) const {
     if (seen >= std::max<std::int64_t>(rank, 1)) return static_cast<double>(i + 1) * kBinMs;
   }
   return static_cast<double>(bins_.size()) * kBinMs;
+}
+
+const char* kioskErrorKindName(KioskErrorKind kind) {
+  switch (kind) {
+    case KioskErrorKind::kGl:
+      return "gl";
+    case KioskErrorKind::kPlatform:
+      return "platform";
+    case KioskErrorKind::kDump:
+      return "dump";
+    case KioskErrorKind::kReload:
+      return "reload";
+    case KioskErrorKind::kOther:
+      return "other";
+  }
+  return "?";
+}
+
+std::string KioskErrorLog::record(KioskErrorKind kind, const std::string& what, double now_s,
+                                  bool always_log) {
+  Kind& k = kinds_[static_cast<int>(kind)];
+  ++k.count;
+  if (!always_log && k.logged && now_s - k.last_logged_s < period_s_) {
+    ++k.unlogged;
+    return "";
+  }
+  std::string line = what + " [" + kioskErrorKindName(kind) + " errors: " + std::to_string(k.count);
+  if (k.unlogged > 0) line += ", " + std::to_string(k.unlogged) + " not logged since the last line";
+  char period[32];
+  std::snprintf(period, sizeof period, "%g", period_s_);
+  line += std::string("; at most one line of a kind per ") + period + " s]";
+  k.logged = true;
+  k.last_logged_s = now_s;
+  k.unlogged = 0;
+  return line;
 }
 
 std::size_t residentBytes() {

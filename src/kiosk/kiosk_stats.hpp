@@ -33,4 +33,38 @@ class FrameTimeHistogram {
 // Resident set size from /proc/self/statm, in bytes (0 where unreadable).
 std::size_t residentBytes();
 
+// What the kiosk loop caught, by where it came from: a GL error (or a reported context reset)
+// in a frame, a lost context or failed platform call, a dump (its read-back included), a SIGHUP
+// reload that was refused, anything else a frame threw. The stats file names them as
+// kioskErrorKindName() does, under "errors".
+enum class KioskErrorKind { kGl, kPlatform, kDump, kReload, kOther };
+inline constexpr int kKioskErrorKinds = 5;
+const char* kioskErrorKindName(KioskErrorKind kind);  // "gl", "platform", "dump", "reload", "other"
+
+// Counts every error, and keeps the log to one line per kind per period: a kiosk that meets the
+// same fault every frame for a week must not fill the journal, while the count still grows.
+class KioskErrorLog {
+ public:
+  explicit KioskErrorLog(double period_s = 60.0) : period_s_(period_s) {}
+
+  // Counts one error at `now_s` (any clock that only goes forwards). Returns the line to log:
+  // `what`, with how many of this kind were counted and not logged since the last line; "" while
+  // this kind has logged within the period, unless `always_log` (a request a person made, such
+  // as a SIGHUP, is answered every time; it still restarts the period).
+  std::string record(KioskErrorKind kind, const std::string& what, double now_s,
+                     bool always_log = false);
+
+  std::int64_t count(KioskErrorKind kind) const { return kinds_[static_cast<int>(kind)].count; }
+
+ private:
+  struct Kind {
+    std::int64_t count = 0;
+    std::int64_t unlogged = 0;  // counted since the last line
+    bool logged = false;
+    double last_logged_s = 0.0;
+  };
+  double period_s_;
+  Kind kinds_[kKioskErrorKinds];
+};
+
 }  // namespace skin
