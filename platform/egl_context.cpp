@@ -4,6 +4,7 @@
 //   3. eglGetDisplay(EGL_DEFAULT_DISPLAY) with a pbuffer
 // Each display gets a GLES 3.0 context made current without a surface when
 // EGL_KHR_surfaceless_context allows, else with a 1x1 pbuffer. All drawing goes to FBOs.
+// The context asks for reset notification when the display offers it (egl_robust_context.hpp).
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
 
@@ -12,6 +13,7 @@
 #include <vector>
 
 #include "platform/egl_errors.hpp"
+#include "platform/egl_robust_context.hpp"
 #include "platform/gl_context.hpp"
 
 namespace skin {
@@ -32,10 +34,39 @@ std::string failed(const char* call) {
   return std::string(call) + " failed: " + eglErrorName(eglGetError());
 }
 
+// eglCreateContext with these attributes and GLES 3.0 asked for by major/minor, or by
+// EGL_CONTEXT_CLIENT_VERSION where an EGL 1.4 driver refuses the major/minor attributes.
+// `extra` ends with EGL_NONE. On failure *error names the call and the error.
+EGLContext createWithAttributes(EGLDisplay display, EGLConfig config, const EGLint* extra,
+                                std::string* error) {
+  std::vector<EGLint> attributes = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 0};
+  for (const EGLint* a = extra; *a != EGL_NONE; ++a) attributes.push_back(*a);
+  attributes.push_back(EGL_NONE);
+  EGLContext context = eglCreateContext(display, config, EGL_NO_CONTEXT, attributes.data());
+  if (context != EGL_NO_CONTEXT) return context;
+  EGLint err = eglGetError();
+  if (err == EGL_BAD_ATTRIBUTE) {
+    std::vector<EGLint> legacy = {EGL_CONTEXT_CLIENT_VERSION, 3};
+    for (const EGLint* a = extra; *a != EGL_NONE; ++a) legacy.push_back(*a);
+    legacy.push_back(EGL_NONE);
+    context = eglCreateContext(display, config, EGL_NO_CONTEXT, legacy.data());
+    if (context != EGL_NO_CONTEXT) return context;
+    err = eglGetError();
+  }
+  *error = std::string("eglCreateContext(GLES 3.0) failed: ") + eglErrorName(err);
+  return EGL_NO_CONTEXT;
+}
+
 class EglContext final : public GlContext {
  public:
-  EglContext(EGLDisplay display, EGLContext context, EGLSurface surface, std::string detail)
-      : display_(display), context_(context), surface_(surface), detail_(std::move(detail)) {}
+  EglContext(EGLDisplay display, EGLContext context, EGLSurface surface, std::string detail,
+             bool reset_notification, std::string reset_mechanism)
+      : display_(display),
+        context_(context),
+        surface_(surface),
+        detail_(std::move(detail)),
+        reset_notification_(reset_notification),
+        reset_mechanism_(std::move(reset_mechanism)) {}
   ~EglContext() override {
     eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
     if (surface_ != EGL_NO_SURFACE) eglDestroySurface(display_, surface_);
@@ -48,12 +79,16 @@ class EglContext final : public GlContext {
   void* procAddress(const char* name) const override {
     return reinterpret_cast<void*>(eglGetProcAddress(name));
   }
+  bool resetNotification() const override { return reset_notification_; }
+  std::string resetNotificationMechanism() const override { return reset_mechanism_; }
 
  private:
   EGLDisplay display_;
   EGLContext context_;
   EGLSurface surface_;
   std::string detail_;
+  bool reset_notification_;
+  std::string reset_mechanism_;
 };
 
 // Brings up a GLES 3 context on an initialized display; on failure returns nullptr with the
@@ -97,19 +132,13 @@ std::unique_ptr<GlContext> contextOnDisplay(EGLDisplay display, const std::strin
     eglTerminate(display);
     return nullptr;
   }
-  const EGLint context_attributes[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 0,
-                                       EGL_NONE};
-  EGLContext context = eglCreateContext(display, config, EGL_NO_CONTEXT, context_attributes);
-  if (context == EGL_NO_CONTEXT && eglGetError() == EGL_BAD_ATTRIBUTE) {
-    // EGL 1.4 drivers know only EGL_CONTEXT_CLIENT_VERSION.
-    const EGLint legacy_attributes[] = {EGL_CONTEXT_CLIENT_VERSION, 3, EGL_NONE};
-    context = eglCreateContext(display, config, EGL_NO_CONTEXT, legacy_attributes);
-  }
-  if (context == EGL_NO_CONTEXT) {
-    *why = failed("eglCreateContext(GLES 3.0)");
+  const EglContextResult created = createGles3Context(display, config, major, minor);
+  if (created.context == EGL_NO_CONTEXT) {
+    *why = created.error;
     eglTerminate(display);
     return nullptr;
   }
+  EGLContext context = created.context;
   EGLSurface surface = EGL_NO_SURFACE;
   std::string surface_how = "surfaceless context";
   bool current = surfaceless && eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, context);
@@ -134,12 +163,62 @@ std::unique_ptr<GlContext> contextOnDisplay(EGLDisplay display, const std::strin
     }
     surface_how = "1x1 pbuffer (" + surfaceless_error + ")";
   }
-  return std::make_unique<EglContext>(
-      display, context, surface,
-      how + ", EGL " + std::to_string(major) + "." + std::to_string(minor) + ", " + surface_how);
+  return std::make_unique<EglContext>(display, context, surface,
+                                      how + ", EGL " + std::to_string(major) + "." +
+                                          std::to_string(minor) + ", " + surface_how +
+                                          ", reset notification: " + created.mechanism,
+                                      created.reset_notification, created.mechanism);
 }
 
 }  // namespace
+
+EglContextResult createGles3Context(EGLDisplay display, EGLConfig config, EGLint egl_major,
+                                    EGLint egl_minor) {
+  EglContextResult result;
+  const bool offers_ext =
+      hasExtension(eglQueryString(display, EGL_EXTENSIONS), "EGL_EXT_create_context_robustness");
+  const bool egl_1_5 = egl_major > 1 || (egl_major == 1 && egl_minor >= 5);
+  // Why reset notification is off, when it is: each robust try that was refused, in order.
+  std::string refused;
+  if (offers_ext) {
+    const EGLint ext[] = {EGL_CONTEXT_OPENGL_RESET_NOTIFICATION_STRATEGY_EXT,
+                          EGL_LOSE_CONTEXT_ON_RESET_EXT, EGL_NONE};
+    std::string error;
+    result.context = createWithAttributes(display, config, ext, &error);
+    if (result.context != EGL_NO_CONTEXT) {
+      result.reset_notification = true;
+      result.mechanism = "EGL_EXT_create_context_robustness, lose context on reset";
+      return result;
+    }
+    refused = "EGL_EXT_create_context_robustness refused (" + error + ")";
+  }
+  if (egl_1_5) {
+    if (!offers_ext) refused = "EGL_EXT_create_context_robustness not offered";
+    // The EGL 1.5 core attribute: drivers that know it may still not list the extension.
+    const EGLint core[] = {EGL_CONTEXT_OPENGL_RESET_NOTIFICATION_STRATEGY,
+                           EGL_LOSE_CONTEXT_ON_RESET, EGL_NONE};
+    std::string error;
+    result.context = createWithAttributes(display, config, core, &error);
+    if (result.context != EGL_NO_CONTEXT) {
+      result.reset_notification = true;
+      result.mechanism =
+          "EGL 1.5 EGL_CONTEXT_OPENGL_RESET_NOTIFICATION_STRATEGY, lose context on "
+          "reset";
+      return result;
+    }
+    refused += (refused.empty() ? "" : "; ") +
+               std::string("EGL 1.5 EGL_CONTEXT_OPENGL_RESET_NOTIFICATION_STRATEGY refused (") +
+               error + ")";
+  }
+  if (!offers_ext && !egl_1_5) {
+    refused = "EGL_EXT_create_context_robustness not offered (EGL " + std::to_string(egl_major) +
+              "." + std::to_string(egl_minor) + ")";
+  }
+  const EGLint none[] = {EGL_NONE};
+  result.context = createWithAttributes(display, config, none, &result.error);
+  result.mechanism = "none: " + refused + ", plain context";
+  return result;
+}
 
 std::unique_ptr<GlContext> createEglContext(std::vector<std::string>* attempts) {
   const char* client_extensions = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);

@@ -33,6 +33,16 @@ class GlContext {
   // How the platform got its display, e.g. "EGL_MESA_platform_surfaceless, surfaceless context".
   virtual std::string detail() const = 0;
   virtual void* procAddress(const char* name) const = 0;
+  // Whether the context was created with reset notification (lose context on reset), so that
+  // glGetGraphicsResetStatus can report a GPU reset instead of the next call hanging or
+  // returning garbage. Without it a reset cannot be seen and only GL errors are.
+  virtual bool resetNotification() const { return false; }
+  // How reset notification was had, or why not, for the stats and `--verbose`, e.g.
+  // "EGL_EXT_create_context_robustness, lose context on reset" or "none: OSMesa has no reset
+  // notification".
+  virtual std::string resetNotificationMechanism() const {
+    return "none: this platform does not report it";
+  }
 
  protected:
   GlContext() = default;

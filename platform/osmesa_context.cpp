@@ -1,6 +1,7 @@
 // OSMesa: Mesa's off-screen software context, the fallback where EGL cannot be had. It gives
 // desktop GL core, whose ARB_ES3_compatibility compiles the same `#version 300 es` shaders.
-// Mesa removed OSMesa in 25.1, so this file is only built when it is found.
+// Mesa removed OSMesa in 25.1, so this file is only built when it is found. It has no reset
+// notification (GlContext::resetNotification() stays false).
 #include <GL/osmesa.h>
 
 #include <string>
@@ -20,6 +21,11 @@ class OsMesaContext final : public GlContext {
   std::string detail() const override { return detail_; }
   void* procAddress(const char* name) const override {
     return reinterpret_cast<void*>(OSMesaGetProcAddress(name));
+  }
+  std::string resetNotificationMechanism() const override {
+    // OSMesaCreateContextAttribs takes no reset-notification or robustness attribute, and a
+    // software rasterizer has no GPU to reset.
+    return "none: OSMesa has no reset notification";
   }
   // OSMesa needs a client buffer to make a context current even though all drawing goes to
   // FBOs; a 1x1 one is enough.

@@ -4,6 +4,7 @@
 # build-asan/ instead. `--lsan-soak` reuses that tree for LeakSanitizer on the kiosk's
 # long-running tests (the soak, SIGTERM and SIGHUP) and a canary leak that must be reported.
 # SKIN_BUILD_DIR overrides the build folder (for a second checkout or a tree of one's own).
+# With CI=true (.ci/run sets it) a skipped test not listed in tests/allowed_skips.txt fails.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install_deps.sh
@@ -33,4 +34,10 @@ elif [ "$mode" = "--lsan-soak" ]; then
 fi
 cmake -S . -B "$dir" "${flags[@]}" >/dev/null
 cmake --build "$dir" "${targets[@]}" -j"$(nproc)"
-ctest --test-dir "$dir" -j"$(nproc)" --output-on-failure --timeout 600 "${select[@]}"
+# No test selected is an error, not a pass; every skip is then printed with its reason, and with
+# CI=true a skip that tests/allowed_skips.txt does not list fails the run.
+junit="$PWD/$dir/ctest-junit.xml"
+rm -f "$junit"
+ctest --test-dir "$dir" -j"$(nproc)" --output-on-failure --timeout 600 --no-tests=error \
+  --output-junit "$junit" "${select[@]}"
+python3 -B tests/check_skips.py "$junit"

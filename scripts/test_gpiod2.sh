@@ -23,8 +23,11 @@ cmake --build "$dir" -j"$(nproc)" --target "${targets[@]}"
 
 # The build tree's rpath must lead to the private 2.x library, not the system's 1.6
 # (libgpiod.so.2): the two share no soname, but a wrong link would test the wrong library.
+# ldd's output is taken whole first: `ldd | grep -q` under pipefail fails when grep exits early
+# and ldd, still writing, dies of SIGPIPE.
 for exe in "$dir/tests/test_gpiod_real" "$dir/skinrender"; do
-  if ! ldd "$exe" | grep -q "$prefix/lib/libgpiod.so.3"; then
+  libs=$(ldd "$exe")
+  if ! grep -q "$prefix/lib/libgpiod.so.3" <<<"$libs"; then
     echo "test_gpiod2.sh: $exe does not load $prefix/lib/libgpiod.so.3" >&2
     ldd "$exe" | grep gpiod >&2 || true
     exit 1
@@ -35,7 +38,11 @@ done
 suites=$(for t in test_gpiod_v2_backend test_gpiod_real test_quality_switch; do
   "$dir/tests/$t" --gtest_list_tests | sed -n 's/^\([A-Za-z0-9_]*\)\.$/\1/p'
 done | sort -u | paste -sd'|')
-ctest --test-dir "$dir" -j"$(nproc)" --output-on-failure --timeout 300 -R "^($suites)\."
+junit="$PWD/$dir/ctest-junit.xml"
+rm -f "$junit"
+ctest --test-dir "$dir" -j"$(nproc)" --output-on-failure --timeout 300 --no-tests=error \
+  --output-junit "$junit" -R "^($suites)\."
+python3 -B tests/check_skips.py "$junit"
 
 "$dir/skinrender" gpio-check --board rpi4 || true  # on CI: no chip, so it reports the fault
 elapsed_ms=$((($(date +%s%N) - started_ns) / 1000000))

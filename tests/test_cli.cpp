@@ -37,6 +37,9 @@ std::string tempPath(const std::string& name) {
       .string();
 }
 
+// The upper end of --lightmap's range (src/app/render_command.cpp).
+constexpr int kLightMapOptionMax = 16384;
+
 int lines(const std::string& text) {
   return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
 }
@@ -60,13 +63,40 @@ TEST(Cli, BadOptionValuesExitWith2AndOneLineNamingTheOption) {
   }
 }
 
+// A light map larger than GL_MAX_TEXTURE_SIZE is refused on every driver, the limit queried here
+// from the same kind of context: by the context check when twice the limit is inside the CLI's
+// range (1..16384), by the range check when it is not (llvmpipe's limit is 16384 itself).
 TEST(Cli, LightMapLargerThanTheGpuAllowsIsABadOption) {
-  const CliRun r = runCli("render --lightmap 16384 --platform egl --size 8x8 --out " +
-                          tempPath("big.png") + " --shadow-map 8192");
-  // llvmpipe allows 16384; where it does not, the error must name the option.
-  if (r.exit_code == 2) {
-    EXPECT_NE(r.output.find("--lightmap"), std::string::npos) << r.output;
+  int max_size = 0;
+  {
+    std::vector<std::string> attempts;
+    const std::unique_ptr<GlContext> context =
+        createHeadlessContext(PlatformChoice::kEgl, &attempts);
+    max_size = detectCapabilities(*context).max_texture_size;
   }
+  ASSERT_GT(max_size, 0);
+  const int too_big = 2 * max_size;
+  const CliRun r = runCli("render --lightmap " + std::to_string(too_big) +
+                          " --platform egl --size 8x8 --out " + tempPath("big.png"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_EQ(lines(r.output), 1) << r.output;
+  if (too_big <= kLightMapOptionMax) {
+    EXPECT_NE(r.output.find("--lightmap " + std::to_string(too_big) +
+                            ": larger than this context's GL_MAX_TEXTURE_SIZE " +
+                            std::to_string(max_size)),
+              std::string::npos)
+        << r.output;
+  } else {
+    EXPECT_NE(r.output.find("--lightmap"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find(std::to_string(kLightMapOptionMax)), std::string::npos) << r.output;
+  }
+  // The option's own range ends at 16384 whatever the driver allows.
+  const CliRun over = runCli("render --lightmap " + std::to_string(kLightMapOptionMax + 1) +
+                             " --platform egl --size 8x8 --out " + tempPath("big.png"));
+  EXPECT_EQ(over.exit_code, 2) << over.output;
+  EXPECT_EQ(lines(over.output), 1) << over.output;
+  EXPECT_NE(over.output.find("--lightmap"), std::string::npos) << over.output;
+  EXPECT_FALSE(std::filesystem::exists(tempPath("big.png")));
 }
 
 TEST(Cli, HelpDocumentsEveryOption) {

@@ -169,7 +169,8 @@ TEST_F(GpiodBackend, ChipMissing) {
             (std::vector<std::string>{
                 "quality switch: cannot open GPIO chip 'gpiochip7' (gpiod_chip_open_lookup: "
                 "ENOENT: No such file or directory): no such chip (gpiodetect lists the chips); "
-                "staying on the board's default preset 'medium'"}));
+                "staying on the board's default preset 'medium' and trying the lines again after "
+                "0.5 s, doubling to 8 s"}));
 }
 
 TEST_F(GpiodBackend, PermissionDenied) {
@@ -180,19 +181,21 @@ TEST_F(GpiodBackend, PermissionDenied) {
                 "quality switch: cannot open GPIO chip 'pinctrl-bcm2711' "
                 "(gpiod_chip_open_lookup: EACCES: Permission denied): permission denied; add the "
                 "user to the group owning /dev/gpiochip* (often 'gpio') or install a udev rule; "
-                "staying on the board's default preset 'medium'"}));
+                "staying on the board's default preset 'medium' and trying the lines again after "
+                "0.5 s, doubling to 8 s"}));
 }
 
 TEST_F(GpiodBackend, LineBusyNamesTheOtherConsumer) {
   fake_gpiod::failRequest("gpiochip0", 17, EBUSY, "gpio-keys");
   auto sw = open(rpi4());
   EXPECT_FALSE(sw->active());
-  EXPECT_EQ(sw->takeWarnings(),
-            (std::vector<std::string>{
-                "quality switch: gpiochip0 [pinctrl-bcm2711] line 17 \"GPIO17\": cannot request "
-                "the line (gpiod_line_request: EBUSY: Device or resource busy): line busy, "
-                "already requested by 'gpio-keys' (gpioinfo shows it); staying on the board's "
-                "default preset 'medium'"}));
+  EXPECT_EQ(
+      sw->takeWarnings(),
+      (std::vector<std::string>{
+          "quality switch: gpiochip0 [pinctrl-bcm2711] line 17 \"GPIO17\": cannot request "
+          "the line (gpiod_line_request: EBUSY: Device or resource busy): line busy, "
+          "already requested by 'gpio-keys' (gpioinfo shows it); staying on the board's "
+          "default preset 'medium' and trying the lines again after 0.5 s, doubling to 8 s"}));
 }
 
 TEST_F(GpiodBackend, SecondLineFailingReleasesTheFirst) {
@@ -213,7 +216,7 @@ TEST_F(GpiodBackend, OffsetBeyondTheChip) {
             (std::vector<std::string>{
                 "quality switch: chip 'pinctrl-bcm2711' has no line 99 (it has 58 lines; "
                 "gpiod_chip_get_line: EINVAL: Invalid argument); staying on the board's default "
-                "preset 'medium'"}));
+                "preset 'medium' and trying the lines again after 0.5 s, doubling to 8 s"}));
 }
 
 TEST_F(GpiodBackend, OldKernelRejectingBiasSaysSo) {
@@ -224,24 +227,129 @@ TEST_F(GpiodBackend, OldKernelRejectingBiasSaysSo) {
       << w;
 }
 
-TEST_F(GpiodBackend, ChipRemovedWhileRunningKeepsThePresetAndReleasesEverything) {
+TEST_F(GpiodBackend, ChipRemovedWhileRunningKeepsThePresetAndIsReopenedWithBackoff) {
   fake_gpiod::setPhysical("gpiochip0", 17, 0);
   auto sw = open(rpi4());
   ASSERT_EQ(sw->currentPreset(), "high");
   EXPECT_FALSE(sw->pollPresetChange(t0_ + 16 * kMs).has_value());
   fake_gpiod::removeChip("gpiochip0");
-  for (int frame = 2; frame < 200; ++frame) {
-    EXPECT_FALSE(sw->pollPresetChange(t0_ + frame * 16 * kMs).has_value());
-  }
+  const int64_t lost = t0_ + 32 * kMs;
+  EXPECT_FALSE(sw->pollPresetChange(lost).has_value());
   EXPECT_FALSE(sw->active());
   EXPECT_EQ(sw->currentPreset(), "high");
   EXPECT_EQ(sw->takeWarnings(),
             (std::vector<std::string>{
                 "quality switch: gpiochip0 [pinctrl-bcm2711] line 17 \"GPIO17\": the GPIO chip "
-                "went away (event fd reports POLLHUP; chip removed while running?); switch "
-                "ignored from now on, keeping preset 'high'"}));
+                "went away (event fd reports POLLHUP; chip removed while running?); keeping "
+                "preset 'high' and trying the lines again after 0.5 s, doubling to 8 s"}));
   EXPECT_EQ(fake_gpiod::requestedLines(), 0) << "released at the fault, not at exit";
   EXPECT_EQ(fake_gpiod::openChips(), 0);
+  EXPECT_EQ(sw->faultCounts().outages, 1);
+  EXPECT_TRUE(sw->faultCounts().lost_now);
+
+  // Frames go on; nothing is tried before 0.5 s, then after 1 s and 2 s more.
+  for (int64_t t = lost + 16 * kMs; t < lost + 500 * kMs; t += 16 * kMs) {
+    EXPECT_FALSE(sw->pollPresetChange(t).has_value());
+  }
+  EXPECT_EQ(sw->faultCounts().reopen_attempts, 0);
+  EXPECT_FALSE(sw->pollPresetChange(lost + 500 * kMs).has_value());
+  EXPECT_EQ(sw->faultCounts().reopen_attempts, 1);
+  EXPECT_FALSE(sw->pollPresetChange(lost + 1499 * kMs).has_value());
+  EXPECT_EQ(sw->faultCounts().reopen_attempts, 1);
+  EXPECT_FALSE(sw->pollPresetChange(lost + 1500 * kMs).has_value());
+  EXPECT_EQ(sw->faultCounts().reopen_attempts, 2);
+  EXPECT_EQ(fake_gpiod::openChips(), 0) << "a failed try holds nothing";
+  EXPECT_TRUE(sw->takeWarnings().empty()) << "one warning per outage, not per try";
+
+  // The chip comes back, its switch moved meanwhile (contact open: position 0).
+  fake_gpiod::restoreChip("gpiochip0");
+  fake_gpiod::setPhysical("gpiochip0", 17, 1);
+  EXPECT_FALSE(sw->pollPresetChange(lost + 3499 * kMs).has_value());
+  EXPECT_EQ(sw->pollPresetChange(lost + 3500 * kMs), std::optional<std::string>("medium"));
+  EXPECT_TRUE(sw->active());
+  EXPECT_EQ(sw->faultCounts().reopen_attempts, 3);
+  EXPECT_EQ(sw->faultCounts().reopens, 1);
+  EXPECT_FALSE(sw->faultCounts().lost_now);
+  EXPECT_EQ(sw->takeWarnings(),
+            (std::vector<std::string>{"quality switch: lines re-opened after 3 tries (outage 1); "
+                                      "reads 0, preset 'medium'"}));
+  EXPECT_EQ(fake_gpiod::requestedLines(), 1);
+
+  // Edges arrive through the new request.
+  fake_gpiod::pushEdge("gpiochip0", 17, 0, lost + 3600 * kMs);
+  EXPECT_EQ(sw->pollPresetChange(lost + 3631 * kMs), std::optional<std::string>("high"));
+}
+
+TEST_F(GpiodBackend, EachWayTheChipGoesIsOneOutageNamedByItsCause) {
+  const std::string line = "gpiochip0 [pinctrl-bcm2711] line 17 \"GPIO17\": ";
+  const std::pair<fake_gpiod::Removal, std::string> cases[] = {
+      {fake_gpiod::Removal::kHangUp,
+       "the GPIO chip went away (event fd reports POLLHUP; chip removed while running?)"},
+      {fake_gpiod::Removal::kPollError,
+       "the GPIO chip went away (event fd reports POLLERR; chip removed while running?)"},
+      {fake_gpiod::Removal::kFdClosed,
+       "the GPIO chip went away (event fd reports POLLNVAL; chip removed while running?)"},
+      {fake_gpiod::Removal::kReadFails,
+       "cannot read events (gpiod_line_event_read_fd_multiple: ENODEV: No such device; chip "
+       "removed while running)"}};
+  for (const auto& [how, says] : cases) {
+    SCOPED_TRACE(says);
+    auto sw = open(rpi4());
+    fake_gpiod::removeChip("gpiochip0", how);
+    EXPECT_FALSE(sw->pollPresetChange(t0_ + 16 * kMs).has_value());
+    const std::vector<std::string> warnings = sw->takeWarnings();
+    ASSERT_EQ(warnings.size(), 1u);
+    EXPECT_EQ(warnings[0], "quality switch: " + line + says +
+                               "; keeping preset 'medium' and trying the lines again after "
+                               "0.5 s, doubling to 8 s");
+    EXPECT_EQ(fake_gpiod::requestedLines(), 0);
+    fake_gpiod::restoreChip("gpiochip0");
+    EXPECT_FALSE(sw->pollPresetChange(t0_ + 516 * kMs).has_value());
+    EXPECT_TRUE(sw->active());
+    EXPECT_EQ(sw->faultCounts().outages, 1);
+    EXPECT_EQ(sw->faultCounts().reopens, 1);
+  }
+}
+
+TEST_F(GpiodBackend, FailedFirstLevelReadIsAnOutageEndedByTheNextGoodRead) {
+  fake_gpiod::setPhysical("gpiochip0", 17, 0);
+  fake_gpiod::failValueRead("gpiochip0", 17, EIO);
+  auto sw = open(rpi4());
+  EXPECT_FALSE(sw->active());
+  EXPECT_EQ(sw->currentPreset(), "medium");
+  EXPECT_EQ(sw->takeWarnings(),
+            (std::vector<std::string>{
+                "quality switch: gpiochip0 [pinctrl-bcm2711] line 17 \"GPIO17\": cannot read the "
+                "value (gpiod_line_get_value: EIO: Input/output error); staying on the board's "
+                "default preset 'medium' and trying the lines again after 0.5 s, doubling to "
+                "8 s"}));
+  EXPECT_EQ(fake_gpiod::requestedLines(), 0) << "the request is not kept half-open";
+  fake_gpiod::failValueRead("gpiochip0", 17, 0);
+  EXPECT_EQ(sw->pollPresetChange(t0_ + 500 * kMs), std::optional<std::string>("high"));
+  EXPECT_EQ(sw->faultCounts().outages, 1);
+  EXPECT_EQ(sw->faultCounts().reopens, 1);
+}
+
+TEST_F(GpiodBackend, RequestFailingOnReopenBacksOffTo8sWithoutMoreWarnings) {
+  auto sw = open(rpi4());
+  fake_gpiod::removeChip("gpiochip0");
+  EXPECT_FALSE(sw->pollPresetChange(t0_).has_value());
+  ASSERT_EQ(sw->takeWarnings().size(), 1u);
+  fake_gpiod::restoreChip("gpiochip0");
+  fake_gpiod::failRequest("gpiochip0", 17, EBUSY, "gpio-keys");
+  // Tries at 0.5, 1.5, 3.5, 7.5, 15.5 and 23.5 s: the wait doubles, then stays at 8 s.
+  for (int64_t t = t0_; t <= t0_ + 24000 * kMs; t += 16 * kMs) {
+    EXPECT_FALSE(sw->pollPresetChange(t).has_value());
+  }
+  EXPECT_EQ(sw->faultCounts().reopen_attempts, 6);
+  EXPECT_TRUE(sw->takeWarnings().empty());
+  EXPECT_EQ(fake_gpiod::requestedLines(), 0);
+  EXPECT_EQ(fake_gpiod::openChips(), 0);
+  fake_gpiod::failRequest("gpiochip0", 17, 0);
+  EXPECT_FALSE(sw->pollPresetChange(t0_ + 32000 * kMs).has_value());
+  EXPECT_TRUE(sw->active());
+  EXPECT_EQ(sw->faultCounts().reopen_attempts, 7);
+  EXPECT_EQ(sw->faultCounts().reopens, 1);
 }
 
 TEST_F(GpiodBackend, GpioCheckReadsTheLinesNow) {

@@ -1,6 +1,6 @@
 // The real libgpiod (skin_gpio as skinrender links it: 1.6, or 2.x in scripts/test_gpiod2.sh's
 // tree) on a machine without GPIO chips, as on CI: one clear warning, the board's default
-// preset, and the frame loop keeps polling safely.
+// preset, and the frame loop keeps trying the lines through the library, with back-off.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -46,30 +46,55 @@ TEST_F(RealGpiod, MissingChipIsOneWarningAndTheDefaultPreset) {
   const std::vector<std::string> warnings = sw.takeWarnings();
   ASSERT_EQ(warnings.size(), 1u);
 #if SKIN_GPIOD_API == 2
-  EXPECT_EQ(warnings[0],
-            "quality switch: cannot open GPIO chip 'gpiochip0' (gpiod_chip_open /dev/gpiochip0: "
-            "ENOENT: No such file or directory): no such chip (gpiodetect lists the chips); "
-            "staying on the board's default preset 'medium'");
+  EXPECT_EQ(
+      warnings[0],
+      "quality switch: cannot open GPIO chip 'gpiochip0' (gpiod_chip_open /dev/gpiochip0: "
+      "ENOENT: No such file or directory): no such chip (gpiodetect lists the chips); "
+      "staying on the board's default preset 'medium' and trying the lines again after 0.5 s, "
+      "doubling to 8 s");
 #elif defined(SKIN_HAVE_GPIOD)
   EXPECT_EQ(warnings[0],
             "quality switch: cannot open GPIO chip 'gpiochip0' (gpiod_chip_open_lookup: ENOENT: "
             "No such file or directory): no such chip (gpiodetect lists the chips); staying on "
-            "the board's default preset 'medium'");
+            "the board's default preset 'medium' and trying the lines again after 0.5 s, doubling "
+            "to 8 s");
 #else
   EXPECT_NE(warnings[0].find("built without libgpiod"), std::string::npos) << warnings[0];
 #endif
   EXPECT_EQ(warnings[0].find('\n'), std::string::npos);
 }
 
-TEST_F(RealGpiod, RenderingContinuesAfterTheFault) {
-  QualitySwitch sw(boardWithSwitch("pinctrl-bcm2711", ""), makeSystemLineSource(),
-                   monotonicNowNs());
-  for (int frame = 0; frame < 300; ++frame) {
-    EXPECT_FALSE(sw.pollPresetChange(monotonicNowNs() + frame * 16000000LL).has_value());
+// The switch keeps trying the real library while frames go on: every try below is a real
+// open through libgpiod that fails on this machine, not a poll of a switch that gave up.
+TEST_F(RealGpiod, RenderingContinuesWhileTheRealLibraryIsTriedWithBackoff) {
+  const int64_t t0 = monotonicNowNs();
+  QualitySwitch sw(boardWithSwitch("pinctrl-bcm2711", ""), makeSystemLineSource(), t0);
+  ASSERT_EQ(sw.takeWarnings().size(), 1u);
+  for (int frame = 1; frame <= 300; ++frame) {  // 4.8 s at 16 ms a frame
+    EXPECT_FALSE(sw.pollPresetChange(t0 + frame * 16000000LL).has_value());
   }
   EXPECT_EQ(sw.currentPreset(), "medium");
-  EXPECT_EQ(sw.takeWarnings().size(), 1u) << "the fault is reported once, not every frame";
-  EXPECT_TRUE(sw.takeWarnings().empty());
+  EXPECT_FALSE(sw.active());
+  EXPECT_EQ(sw.faultCounts().outages, 1);
+  EXPECT_EQ(sw.faultCounts().reopen_attempts, 3) << "at 0.5 s, 1.5 s and 3.5 s";
+  EXPECT_EQ(sw.faultCounts().reopens, 0);
+  EXPECT_TRUE(sw.faultCounts().lost_now);
+  EXPECT_TRUE(sw.takeWarnings().empty()) << "the failed tries add no warnings";
+  // The latest try's own error, from the library, is what describe() shows.
+  const std::string described = sw.describe();
+#if SKIN_GPIOD_API == 2
+  EXPECT_NE(described.find(": lost (cannot open GPIO chip 'pinctrl-bcm2711' (no chip in /dev has "
+                           "that label: ENOENT: No such file or directory)"),
+            std::string::npos)
+      << described;
+#elif defined(SKIN_HAVE_GPIOD)
+  EXPECT_NE(described.find(": lost (cannot open GPIO chip 'pinctrl-bcm2711' "
+                           "(gpiod_chip_open_lookup: ENOENT: No such file or directory)"),
+            std::string::npos)
+      << described;
+#else
+  EXPECT_NE(described.find("built without libgpiod"), std::string::npos) << described;
+#endif
 }
 
 TEST_F(RealGpiod, LineByNameOnNoChipSaysSo) {
@@ -77,13 +102,17 @@ TEST_F(RealGpiod, LineByNameOnNoChipSaysSo) {
   const std::vector<std::string> warnings = sw.takeWarnings();
   ASSERT_EQ(warnings.size(), 1u);
 #if SKIN_GPIOD_API == 2
-  EXPECT_EQ(warnings[0],
-            "quality switch: no GPIO line named \"QUALITY_SW\" on any chip (no chip in /dev: "
-            "ENOENT: No such file or directory); staying on the board's default preset 'medium'");
+  EXPECT_EQ(
+      warnings[0],
+      "quality switch: no GPIO line named \"QUALITY_SW\" on any chip (no chip in /dev: "
+      "ENOENT: No such file or directory); staying on the board's default preset 'medium' and "
+      "trying the lines again after 0.5 s, doubling to 8 s");
 #elif defined(SKIN_HAVE_GPIOD)
-  EXPECT_EQ(warnings[0],
-            "quality switch: no GPIO line named \"QUALITY_SW\" on any chip (gpiod_line_find: "
-            "ENOENT: No such file or directory); staying on the board's default preset 'medium'");
+  EXPECT_EQ(
+      warnings[0],
+      "quality switch: no GPIO line named \"QUALITY_SW\" on any chip (gpiod_line_find: "
+      "ENOENT: No such file or directory); staying on the board's default preset 'medium' and "
+      "trying the lines again after 0.5 s, doubling to 8 s");
 #endif
 }
 
@@ -99,7 +128,8 @@ TEST_F(RealGpiod, PathThatIsNotAChipSaysSo) {
                              path +
                              ": ENOTTY: Inappropriate ioctl for device): not a GPIO chip "
                              "(gpiodetect lists the chips); staying on the board's default "
-                             "preset 'medium'");
+                             "preset 'medium' and trying the lines again after 0.5 s, "
+                             "doubling to 8 s");
 }
 #endif
 

@@ -231,7 +231,8 @@ TEST_F(GpiodV2Backend, LineNameOnNoChip) {
             (std::vector<std::string>{
                 "quality switch: no GPIO line named \"QUALITY_SW\" on any chip "
                 "(gpiod_chip_get_line_offset_from_name on gpiochip0: ENOENT: No such file or "
-                "directory); staying on the board's default preset 'medium'"}));
+                "directory); staying on the board's default preset 'medium' and trying the lines "
+                "again after 0.5 s, doubling to 8 s"}));
 }
 
 TEST_F(GpiodV2Backend, ChipMissing) {
@@ -240,13 +241,15 @@ TEST_F(GpiodV2Backend, ChipMissing) {
   auto sw = open(b);
   EXPECT_FALSE(sw->active());
   EXPECT_EQ(sw->currentPreset(), "medium");
-  EXPECT_EQ(sw->takeWarnings(),
-            (std::vector<std::string>{"quality switch: cannot open GPIO chip 'gpiochip7' "
-                                      "(gpiod_chip_open " +
-                                      fake_gpiod_v2::devDir() +
-                                      "/gpiochip7: ENOENT: No such file or directory): no such "
-                                      "chip (gpiodetect lists the chips); staying on the board's "
-                                      "default preset 'medium'"}));
+  EXPECT_EQ(
+      sw->takeWarnings(),
+      (std::vector<std::string>{
+          "quality switch: cannot open GPIO chip 'gpiochip7' "
+          "(gpiod_chip_open " +
+          fake_gpiod_v2::devDir() +
+          "/gpiochip7: ENOENT: No such file or directory): no such "
+          "chip (gpiodetect lists the chips); staying on the board's "
+          "default preset 'medium' and trying the lines again after 0.5 s, doubling to 8 s"}));
 }
 
 TEST_F(GpiodV2Backend, LabelOnNoChip) {
@@ -259,7 +262,8 @@ TEST_F(GpiodV2Backend, LabelOnNoChip) {
                                       fake_gpiod_v2::devDir() +
                                       " has that label: ENOENT: No such file or directory): no "
                                       "such chip (gpiodetect lists the chips); staying on the "
-                                      "board's default preset 'medium'"}));
+                                      "board's default preset 'medium' and trying the lines again "
+                                      "after 0.5 s, doubling to 8 s"}));
 }
 
 TEST_F(GpiodV2Backend, PermissionDeniedWhileLookingForTheLabel) {
@@ -272,19 +276,21 @@ TEST_F(GpiodV2Backend, PermissionDeniedWhileLookingForTheLabel) {
                 fake_gpiod_v2::devDir() +
                 "/gpiochip0: EACCES: Permission denied): permission denied; add the user to the "
                 "group owning /dev/gpiochip* (often 'gpio') or install a udev rule; staying on "
-                "the board's default preset 'medium'"}));
+                "the board's default preset 'medium' and trying the lines again after 0.5 s, "
+                "doubling to 8 s"}));
 }
 
 TEST_F(GpiodV2Backend, LineBusyNamesTheOtherConsumer) {
   fake_gpiod_v2::failRequest("gpiochip0", 17, EBUSY, "gpio-keys");
   auto sw = open(rpi4());
   EXPECT_FALSE(sw->active());
-  EXPECT_EQ(sw->takeWarnings(),
-            (std::vector<std::string>{
-                "quality switch: gpiochip0 [pinctrl-bcm2711] line 17 \"GPIO17\": cannot request "
-                "the line (gpiod_chip_request_lines: EBUSY: Device or resource busy): line busy, "
-                "already requested by 'gpio-keys' (gpioinfo shows it); staying on the board's "
-                "default preset 'medium'"}));
+  EXPECT_EQ(
+      sw->takeWarnings(),
+      (std::vector<std::string>{
+          "quality switch: gpiochip0 [pinctrl-bcm2711] line 17 \"GPIO17\": cannot request "
+          "the line (gpiod_chip_request_lines: EBUSY: Device or resource busy): line busy, "
+          "already requested by 'gpio-keys' (gpioinfo shows it); staying on the board's "
+          "default preset 'medium' and trying the lines again after 0.5 s, doubling to 8 s"}));
 }
 
 TEST_F(GpiodV2Backend, SecondSwitchOnTheSameLineIsBusyWithSkinrender) {
@@ -311,11 +317,12 @@ TEST_F(GpiodV2Backend, OffsetBeyondTheChip) {
   BoardConfig b = rpi4();
   b.quality_switch.lines = {GpioLineRef{false, 99, ""}};
   auto sw = open(b);
-  EXPECT_EQ(sw->takeWarnings(),
-            (std::vector<std::string>{
-                "quality switch: chip 'pinctrl-bcm2711' has no line 99 (it has 58 lines; "
-                "gpiod_chip_get_line_info: EINVAL: Invalid argument); staying on the board's "
-                "default preset 'medium'"}));
+  EXPECT_EQ(
+      sw->takeWarnings(),
+      (std::vector<std::string>{
+          "quality switch: chip 'pinctrl-bcm2711' has no line 99 (it has 58 lines; "
+          "gpiod_chip_get_line_info: EINVAL: Invalid argument); staying on the board's "
+          "default preset 'medium' and trying the lines again after 0.5 s, doubling to 8 s"}));
 }
 
 TEST_F(GpiodV2Backend, KernelRejectingBiasSaysSo) {
@@ -336,24 +343,130 @@ TEST_F(GpiodV2Backend, KernelWithoutV2RequestsSaysSoWhenNoBiasIsAsked) {
   EXPECT_NE(w.find("libgpiod 2 needs Linux 5.10 or later"), std::string::npos) << w;
 }
 
-TEST_F(GpiodV2Backend, ChipRemovedWhileRunningKeepsThePresetAndReleasesEverything) {
+TEST_F(GpiodV2Backend, ChipRemovedWhileRunningKeepsThePresetAndIsReopenedWithBackoff) {
   fake_gpiod_v2::setPhysical("gpiochip0", 17, 0);
   auto sw = open(rpi4());
   ASSERT_EQ(sw->currentPreset(), "high");
   EXPECT_FALSE(sw->pollPresetChange(t0_ + 16 * kMs).has_value());
   fake_gpiod_v2::removeChip("gpiochip0");
-  for (int frame = 2; frame < 200; ++frame) {
-    EXPECT_FALSE(sw->pollPresetChange(t0_ + frame * 16 * kMs).has_value());
-  }
+  const int64_t lost = t0_ + 32 * kMs;
+  EXPECT_FALSE(sw->pollPresetChange(lost).has_value());
   EXPECT_FALSE(sw->active());
   EXPECT_EQ(sw->currentPreset(), "high");
   EXPECT_EQ(sw->takeWarnings(),
             (std::vector<std::string>{
                 "quality switch: gpiochip0 [pinctrl-bcm2711] line 17 \"GPIO17\": the GPIO chip "
-                "went away (event fd reports POLLHUP; chip removed while running?); switch "
-                "ignored from now on, keeping preset 'high'"}));
+                "went away (event fd reports POLLHUP; chip removed while running?); keeping "
+                "preset 'high' and trying the lines again after 0.5 s, doubling to 8 s"}));
   EXPECT_EQ(fake_gpiod_v2::liveRequests(), 0) << "released at the fault, not at exit";
   EXPECT_EQ(fake_gpiod_v2::openChips(), 0);
+  EXPECT_EQ(sw->faultCounts().outages, 1);
+  EXPECT_TRUE(sw->faultCounts().lost_now);
+
+  // Frames go on; nothing is tried before 0.5 s, then after 1 s and 2 s more.
+  for (int64_t t = lost + 16 * kMs; t < lost + 500 * kMs; t += 16 * kMs) {
+    EXPECT_FALSE(sw->pollPresetChange(t).has_value());
+  }
+  EXPECT_EQ(sw->faultCounts().reopen_attempts, 0);
+  EXPECT_FALSE(sw->pollPresetChange(lost + 500 * kMs).has_value());
+  EXPECT_EQ(sw->faultCounts().reopen_attempts, 1);
+  EXPECT_FALSE(sw->pollPresetChange(lost + 1499 * kMs).has_value());
+  EXPECT_EQ(sw->faultCounts().reopen_attempts, 1);
+  EXPECT_FALSE(sw->pollPresetChange(lost + 1500 * kMs).has_value());
+  EXPECT_EQ(sw->faultCounts().reopen_attempts, 2);
+  EXPECT_EQ(fake_gpiod_v2::openChips(), 0) << "a failed try holds nothing";
+  EXPECT_TRUE(sw->takeWarnings().empty()) << "one warning per outage, not per try";
+
+  // The chip comes back, its switch moved meanwhile (contact open: position 0).
+  fake_gpiod_v2::restoreChip("gpiochip0");
+  fake_gpiod_v2::setPhysical("gpiochip0", 17, 1);
+  EXPECT_FALSE(sw->pollPresetChange(lost + 3499 * kMs).has_value());
+  EXPECT_EQ(sw->pollPresetChange(lost + 3500 * kMs), std::optional<std::string>("medium"));
+  EXPECT_TRUE(sw->active());
+  EXPECT_EQ(sw->faultCounts().reopen_attempts, 3);
+  EXPECT_EQ(sw->faultCounts().reopens, 1);
+  EXPECT_FALSE(sw->faultCounts().lost_now);
+  EXPECT_EQ(sw->takeWarnings(),
+            (std::vector<std::string>{"quality switch: lines re-opened after 3 tries (outage 1); "
+                                      "reads 0, preset 'medium'"}));
+  EXPECT_EQ(fake_gpiod_v2::liveRequests(), 1);
+
+  // Edges arrive through the new request.
+  fake_gpiod_v2::pushEdge("gpiochip0", 17, 0, lost + 3600 * kMs);
+  EXPECT_EQ(sw->pollPresetChange(lost + 3631 * kMs), std::optional<std::string>("high"));
+}
+
+TEST_F(GpiodV2Backend, EachWayTheChipGoesIsOneOutageNamedByItsCause) {
+  const std::string line = "gpiochip0 [pinctrl-bcm2711] line 17 \"GPIO17\": ";
+  const std::pair<fake_gpiod_v2::Removal, std::string> cases[] = {
+      {fake_gpiod_v2::Removal::kHangUp,
+       "the GPIO chip went away (event fd reports POLLHUP; chip removed while running?)"},
+      {fake_gpiod_v2::Removal::kPollError,
+       "the GPIO chip went away (event fd reports POLLERR; chip removed while running?)"},
+      {fake_gpiod_v2::Removal::kFdClosed,
+       "the GPIO chip went away (event fd reports POLLNVAL; chip removed while running?)"},
+      {fake_gpiod_v2::Removal::kReadFails,
+       "cannot read events (gpiod_line_request_read_edge_events: ENODEV: No such device; chip "
+       "removed while running)"}};
+  for (const auto& [how, says] : cases) {
+    SCOPED_TRACE(says);
+    auto sw = open(rpi4());
+    fake_gpiod_v2::removeChip("gpiochip0", how);
+    EXPECT_FALSE(sw->pollPresetChange(t0_ + 16 * kMs).has_value());
+    const std::vector<std::string> warnings = sw->takeWarnings();
+    ASSERT_EQ(warnings.size(), 1u);
+    EXPECT_EQ(warnings[0], "quality switch: " + line + says +
+                               "; keeping preset 'medium' and trying the lines again after "
+                               "0.5 s, doubling to 8 s");
+    EXPECT_EQ(fake_gpiod_v2::liveRequests(), 0);
+    fake_gpiod_v2::restoreChip("gpiochip0");
+    EXPECT_FALSE(sw->pollPresetChange(t0_ + 516 * kMs).has_value());
+    EXPECT_TRUE(sw->active());
+    EXPECT_EQ(sw->faultCounts().outages, 1);
+    EXPECT_EQ(sw->faultCounts().reopens, 1);
+  }
+}
+
+TEST_F(GpiodV2Backend, FailedFirstLevelReadIsAnOutageEndedByTheNextGoodRead) {
+  fake_gpiod_v2::setPhysical("gpiochip0", 17, 0);
+  fake_gpiod_v2::failValueRead("gpiochip0", 17, EIO);
+  auto sw = open(rpi4());
+  EXPECT_FALSE(sw->active());
+  EXPECT_EQ(sw->currentPreset(), "medium");
+  EXPECT_EQ(
+      sw->takeWarnings(),
+      (std::vector<std::string>{
+          "quality switch: gpiochip0 [pinctrl-bcm2711] line 17 \"GPIO17\": cannot read the "
+          "value (gpiod_line_request_get_value: EIO: Input/output error); staying on the board's "
+          "default preset 'medium' and trying the lines again after 0.5 s, doubling to "
+          "8 s"}));
+  EXPECT_EQ(fake_gpiod_v2::liveRequests(), 0) << "the request is not kept half-open";
+  fake_gpiod_v2::failValueRead("gpiochip0", 17, 0);
+  EXPECT_EQ(sw->pollPresetChange(t0_ + 500 * kMs), std::optional<std::string>("high"));
+  EXPECT_EQ(sw->faultCounts().outages, 1);
+  EXPECT_EQ(sw->faultCounts().reopens, 1);
+}
+
+TEST_F(GpiodV2Backend, RequestFailingOnReopenBacksOffTo8sWithoutMoreWarnings) {
+  auto sw = open(rpi4());
+  fake_gpiod_v2::removeChip("gpiochip0");
+  EXPECT_FALSE(sw->pollPresetChange(t0_).has_value());
+  ASSERT_EQ(sw->takeWarnings().size(), 1u);
+  fake_gpiod_v2::restoreChip("gpiochip0");
+  fake_gpiod_v2::failRequest("gpiochip0", 17, EBUSY, "gpio-keys");
+  // Tries at 0.5, 1.5, 3.5, 7.5, 15.5 and 23.5 s: the wait doubles, then stays at 8 s.
+  for (int64_t t = t0_; t <= t0_ + 24000 * kMs; t += 16 * kMs) {
+    EXPECT_FALSE(sw->pollPresetChange(t).has_value());
+  }
+  EXPECT_EQ(sw->faultCounts().reopen_attempts, 6);
+  EXPECT_TRUE(sw->takeWarnings().empty());
+  EXPECT_EQ(fake_gpiod_v2::liveRequests(), 0);
+  EXPECT_EQ(fake_gpiod_v2::openChips(), 0);
+  fake_gpiod_v2::failRequest("gpiochip0", 17, 0);
+  EXPECT_FALSE(sw->pollPresetChange(t0_ + 32000 * kMs).has_value());
+  EXPECT_TRUE(sw->active());
+  EXPECT_EQ(sw->faultCounts().reopen_attempts, 7);
+  EXPECT_EQ(sw->faultCounts().reopens, 1);
 }
 
 TEST_F(GpiodV2Backend, ReadingLevelsAfterTheChipWentAwayIsAReadError) {

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <iostream>
 
 #include "gl/objects.hpp"
 #include "gl_test_env.hpp"
@@ -29,6 +30,38 @@ TEST_F(PlatformTest, TimerQueriesAreAvailableOnMesa) {
   // llvmpipe offers EXT_disjoint_timer_query on GLES and timer queries in core GL.
   if (caps().renderer.find("llvmpipe") == std::string::npos) GTEST_SKIP() << "not llvmpipe";
   EXPECT_TRUE(caps().timer_query);
+}
+
+TEST_F(PlatformTest, ResetNotificationIsReportedAndTheContextAgrees) {
+  const GlContext& context = *test::glEnvironment().context;
+  const std::string mechanism = context.resetNotificationMechanism();
+  std::cout << "[ reset    ] " << context.platformName() << " on " << caps().renderer << ": "
+            << mechanism << "\n";
+  if (std::string(context.platformName()) == "osmesa") {
+    EXPECT_FALSE(context.resetNotification());
+    EXPECT_EQ(mechanism, "none: OSMesa has no reset notification");
+    return;
+  }
+  // On, exactly when the mechanism names one; off says why (not offered, or refused by name).
+  EXPECT_EQ(context.resetNotification(), mechanism.rfind("none: ", 0) != 0) << mechanism;
+  if (!context.resetNotification()) {
+    EXPECT_NE(mechanism.find(", plain context"), std::string::npos) << mechanism;
+  }
+  EXPECT_NE(context.detail().find("reset notification: " + mechanism), std::string::npos)
+      << context.detail();
+  // The GL side reports the strategy the context was created with, where it can be queried.
+  if (GLAD_GL_KHR_robustness || GLAD_GL_EXT_robustness) {
+    GLint strategy = 0;
+    glGetIntegerv(GL_RESET_NOTIFICATION_STRATEGY_KHR, &strategy);
+    EXPECT_EQ(glGetError(), static_cast<GLenum>(GL_NO_ERROR));
+    std::cout << "[ reset    ] GL_RESET_NOTIFICATION_STRATEGY = 0x" << std::hex << strategy
+              << std::dec << "\n";
+    if (context.resetNotification()) {
+      EXPECT_EQ(strategy, GL_LOSE_CONTEXT_ON_RESET_KHR);
+    } else {
+      EXPECT_EQ(strategy, GL_NO_RESET_NOTIFICATION_KHR);
+    }
+  }
 }
 
 TEST_F(PlatformTest, GlObjectsAreCountedAndReleased) {

@@ -3,9 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <deque>
+#include <fstream>
+#include <stdexcept>
 
 #include "config/board_catalog.hpp"
 #include "control/quality_switch.hpp"
+#include "control/scripted_line_source.hpp"
 
 namespace skin {
 namespace {
@@ -23,18 +26,27 @@ class ScriptedSource : public GpioLineSource {
     unsigned initial_levels = 0;
     std::string open_error;
     std::deque<EdgeEvent> pending;
-    std::string read_error;  // set to make the next readEvents fail (chip removed)
+    std::string read_error;    // set to make the next readEvents fail (chip removed)
+    std::string levels_error;  // set to make readLevels fail
     int reads = 0;
+    int opens = 0;
+    int closes = 0;
   };
   explicit ScriptedSource(Script* script) : s_(script) {}
   bool open(const GpioLineRequest&, std::string* error) override {
+    ++s_->opens;
     *error = s_->open_error;
     return s_->open_error.empty();
   }
-  bool readLevels(unsigned* levels, std::string*) override {
+  bool readLevels(unsigned* levels, std::string* error) override {
+    if (!s_->levels_error.empty()) {
+      *error = s_->levels_error;
+      return false;
+    }
     *levels = s_->initial_levels;
     return true;
   }
+  void close() override { ++s_->closes; }
   bool readEvents(std::vector<EdgeEvent>* events, std::string* error) override {
     ++s_->reads;
     if (!s_->read_error.empty()) {
@@ -243,7 +255,7 @@ TEST(QualitySwitch, BoardWithoutSwitchNeverOpensTheSource) {
   EXPECT_TRUE(sw.takeWarnings().empty());
 }
 
-TEST(QualitySwitch, OpenFailureIsOneWarningAndTheDefaultPreset) {
+TEST(QualitySwitch, OpenFailureIsOneWarningAndTheDefaultPresetUntilTheLinesOpen) {
   ScriptedSource::Script script;
   script.open_error = "cannot open GPIO chip 'gpiochip0' (ENOENT)";
   script.initial_levels = 1;
@@ -252,21 +264,170 @@ TEST(QualitySwitch, OpenFailureIsOneWarningAndTheDefaultPreset) {
   EXPECT_EQ(sw.currentPreset(), "medium");
   EXPECT_EQ(sw.takeWarnings(),
             (std::vector<std::string>{"quality switch: cannot open GPIO chip 'gpiochip0' "
-                                      "(ENOENT); staying on the board's default preset 'medium'"}));
+                                      "(ENOENT); staying on the board's default preset 'medium' "
+                                      "and trying the lines again after 0.5 s, doubling to 8 s"}));
   EXPECT_FALSE(sw.pollPresetChange(kT0 + kMs).has_value());
+  EXPECT_EQ(script.opens, 1);
+  EXPECT_FALSE(sw.pollPresetChange(kT0 + 500 * kMs).has_value());
+  EXPECT_EQ(script.opens, 2);
+  EXPECT_EQ(sw.faultCounts().outages, 1);
+  EXPECT_EQ(sw.faultCounts().reopen_attempts, 1);
+  EXPECT_TRUE(sw.takeWarnings().empty());
+  // The chip appears (a late driver, a plugged-in expander): the switch takes over.
+  script.open_error.clear();
+  EXPECT_EQ(sw.pollPresetChange(kT0 + 1500 * kMs), std::optional<std::string>("high"));
+  EXPECT_TRUE(sw.active());
+  EXPECT_EQ(sw.faultCounts().reopens, 1);
+  EXPECT_EQ(sw.takeWarnings(),
+            (std::vector<std::string>{"quality switch: lines re-opened after 2 tries (outage 1); "
+                                      "reads 1, preset 'high'"}));
 }
 
-TEST(QualitySwitch, LosingTheLinesWhileRunningKeepsThePresetAndWarnsOnce) {
+TEST(QualitySwitch, LosingTheLinesWhileRunningKeepsThePresetWarnsOnceAndReopens) {
   Rig r(board({"medium", "high"}, 1), 1);
   EXPECT_EQ(r.sw->currentPreset(), "high");
   r.script.read_error = "gpiochip0 line 17: the GPIO chip went away";
+  r.script.open_error = "cannot open GPIO chip 'gpiochip0' (ENOENT)";
   for (int i = 0; i < 100; ++i) EXPECT_FALSE(r.frame(kT0 + i * 16 * kMs).has_value());
-  EXPECT_EQ(r.script.reads, 1) << "a lost switch is not polled again";
+  EXPECT_EQ(r.script.reads, 1) << "a lost switch is not polled, only re-opened";
+  EXPECT_EQ(r.script.closes, 1 + r.sw->faultCounts().reopen_attempts)
+      << "the lines are released at the loss and after every failed try";
+  EXPECT_EQ(r.sw->faultCounts().reopen_attempts, 2) << "at 0.5 s and 1.5 s after the loss";
   EXPECT_FALSE(r.sw->active());
   EXPECT_EQ(r.sw->currentPreset(), "high");
   EXPECT_EQ(r.sw->takeWarnings(),
             (std::vector<std::string>{"quality switch: gpiochip0 line 17: the GPIO chip went "
-                                      "away; switch ignored from now on, keeping preset 'high'"}));
+                                      "away; keeping preset 'high' and trying the lines again "
+                                      "after 0.5 s, doubling to 8 s"}));
+  EXPECT_NE(r.sw->describe().find(": lost (cannot open GPIO chip 'gpiochip0' (ENOENT)), trying "
+                                  "again with back-off; preset 'high'"),
+            std::string::npos)
+      << r.sw->describe();
+  // Back at the same position: no preset change, one line saying so, polled again.
+  r.script.read_error.clear();
+  r.script.open_error.clear();
+  EXPECT_FALSE(r.frame(kT0 + 3520 * kMs).has_value());  // the third try: 2 s after the second
+  EXPECT_TRUE(r.sw->active());
+  EXPECT_EQ(r.sw->takeWarnings().size(), 1u);
+  r.edge(0, false, kT0 + 3600 * kMs);
+  EXPECT_EQ(r.frame(kT0 + 3700 * kMs), std::optional<std::string>("medium"));
+  // A second outage is counted as such and starts the back-off afresh at 0.5 s.
+  r.script.read_error = "gpiochip0 line 17: the GPIO chip went away";
+  EXPECT_FALSE(r.frame(kT0 + 4000 * kMs).has_value());
+  r.script.read_error.clear();
+  r.script.initial_levels = 0;  // where the edge above left the switch
+  EXPECT_FALSE(r.frame(kT0 + 4499 * kMs).has_value());
+  EXPECT_TRUE(r.sw->faultCounts().lost_now);
+  EXPECT_FALSE(r.frame(kT0 + 4500 * kMs).has_value());
+  EXPECT_EQ(r.sw->faultCounts().outages, 2);
+  EXPECT_EQ(r.sw->faultCounts().reopens, 2);
+  EXPECT_FALSE(r.sw->faultCounts().lost_now);
+}
+
+TEST(QualitySwitch, FailedFirstLevelReadReleasesTheLinesAndIsRetried) {
+  ScriptedSource::Script script;
+  script.levels_error = "gpiochip0 line 17: cannot read the value (EIO)";
+  script.initial_levels = 1;
+  QualitySwitch sw(board({"medium", "high"}, 1), std::make_unique<ScriptedSource>(&script), kT0);
+  EXPECT_FALSE(sw.active());
+  EXPECT_EQ(script.closes, 2) << "after the failed read, and once more as the outage begins";
+  EXPECT_EQ(sw.takeWarnings().size(), 1u);
+  script.levels_error.clear();
+  EXPECT_EQ(sw.pollPresetChange(kT0 + 500 * kMs), std::optional<std::string>("high"));
+}
+
+TEST(ReopenBackoff, HalfASecondDoublingToEightSeconds) {
+  ReopenBackoff b;
+  b.start(kT0);
+  EXPECT_FALSE(b.due(kT0 + 499 * kMs));
+  EXPECT_TRUE(b.due(kT0 + 500 * kMs));
+  std::vector<int64_t> waits_ms;
+  int64_t t = kT0 + 500 * kMs;
+  for (int i = 0; i < 7; ++i) {
+    b.failed(t);
+    waits_ms.push_back((b.nextTryNs() - t) / kMs);
+    t = b.nextTryNs();
+  }
+  EXPECT_EQ(waits_ms, (std::vector<int64_t>{1000, 2000, 4000, 8000, 8000, 8000, 8000}));
+  b.start(t);  // a new outage starts from the first delay again
+  EXPECT_EQ(b.delayNs(), ReopenBackoff::kFirstDelayNs);
+}
+
+// The --gpio-script source: `gone` and `back` rehearse a chip that disappears and returns.
+std::string writeScript(const std::string& name, const std::string& text) {
+  const std::string path = ::testing::TempDir() + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+TEST(ScriptedLineSource, ChipGoneAndBackIsOneOutageAndTheMovedSwitchCounts) {
+  const std::string path = writeScript("switch_gone_back.txt",
+                                       "initial 1\n"
+                                       "1000 gone\n"
+                                       "1200 0 0   # moved while the chip is away\n"
+                                       "2000 back\n"
+                                       "3000 0 1\n");
+  SimulatedClock clock;
+  QualitySwitch sw(board({"medium", "high"}, 1), loadScriptedLineSource(path, &clock), 0);
+  ASSERT_TRUE(sw.active());
+  EXPECT_EQ(sw.currentPreset(), "high");
+  std::vector<std::string> changes;
+  for (int frame = 0; frame <= 200; ++frame) {  // 20 fps: 10 s
+    clock.setMs(frame * 50.0);
+    if (auto change = sw.pollPresetChange(clock.nowNs())) {
+      changes.push_back(std::to_string(frame * 50) + " ms: " + *change);
+    }
+  }
+  // Lost at 1000 ms; tries at 1500 ms (still gone) and 2500 ms (back, reads 0); the 3000 ms
+  // edge settles one debounce later.
+  EXPECT_EQ(changes, (std::vector<std::string>{"2500 ms: medium", "3050 ms: high"}));
+  EXPECT_EQ(sw.faultCounts().outages, 1);
+  EXPECT_EQ(sw.faultCounts().reopen_attempts, 2);
+  EXPECT_EQ(sw.faultCounts().reopens, 1);
+  const std::vector<std::string> warnings = sw.takeWarnings();
+  ASSERT_EQ(warnings.size(), 2u);
+  EXPECT_EQ(warnings[0], "quality switch: " + path +
+                             ":2: the scripted GPIO chip went away at 1000 ms (ENODEV); keeping "
+                             "preset 'high' and trying the lines again after 0.5 s, doubling to "
+                             "8 s");
+  EXPECT_EQ(warnings[1],
+            "quality switch: lines re-opened after 2 tries (outage 1); reads 0, preset 'medium'");
+}
+
+TEST(ScriptedLineSource, ChipGoneForGoodKeepsThePreset) {
+  const std::string path = writeScript("switch_gone.txt", "initial 1\n100 gone\n");
+  SimulatedClock clock;
+  QualitySwitch sw(board({"medium", "high"}, 1), loadScriptedLineSource(path, &clock), 0);
+  for (int frame = 0; frame <= 600; ++frame) {  // 60 s at 10 fps
+    clock.setMs(frame * 100.0);
+    EXPECT_FALSE(sw.pollPresetChange(clock.nowNs()).has_value());
+  }
+  EXPECT_EQ(sw.currentPreset(), "high");
+  EXPECT_TRUE(sw.faultCounts().lost_now);
+  EXPECT_EQ(sw.faultCounts().reopen_attempts, 10);  // 0.6, 1.6, 3.6, 7.6, then every 8 s
+  EXPECT_NE(sw.describe().find("the scripted GPIO chip is gone for good (ENODEV)"),
+            std::string::npos)
+      << sw.describe();
+}
+
+TEST(ScriptedLineSource, MalformedOutagesNameTheLine) {
+  SimulatedClock clock;
+  const std::pair<const char*, const char*> cases[] = {
+      {"100 back\n", ":1: 'back' without a 'gone' before it"},
+      {"100 gone\n200 gone\n", ":2: 'gone' again before 'back'"},
+      {"100 gone now\n", ":1: nothing may follow 'gone'"},
+      {"100 2 1\n",
+       ":1: expected '<time_ms> <line 0|1> <level 0|1>', '<time_ms> gone' or "
+       "'<time_ms> back'"}};
+  for (const auto& [text, says] : cases) {
+    const std::string path = writeScript("switch_bad.txt", text);
+    try {
+      loadScriptedLineSource(path, &clock);
+      ADD_FAILURE() << text << " was accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_EQ(std::string(e.what()), path + says) << text;
+    }
+  }
 }
 
 TEST(GpioCheck, DescribesWiringLevelsAndTheSelectedPreset) {

@@ -104,6 +104,16 @@ class GpiodV1LineSource : public GpioLineSource {
     return true;
   }
 
+  void close() override {
+    for (Line& l : lines_) {
+      gpiod_line_release(l.line);
+      if (l.owns_chip) gpiod_line_close_chip(l.line);
+    }
+    lines_.clear();
+    if (chip_ != nullptr) gpiod_chip_close(chip_);
+    chip_ = nullptr;
+  }
+
   std::vector<std::string> describeLines() const override {
     std::vector<std::string> out;
     for (const Line& l : lines_) out.push_back(l.label);
@@ -184,16 +194,6 @@ class GpiodV1LineSource : public GpioLineSource {
     if (err == EACCES || err == EPERM) return ": permission denied";
     if (err == EINVAL && w.bias != GpioLineBias::kAsIs) return biasRejectedHint();
     return "";
-  }
-
-  void close() {
-    for (Line& l : lines_) {
-      gpiod_line_release(l.line);
-      if (l.owns_chip) gpiod_line_close_chip(l.line);
-    }
-    lines_.clear();
-    if (chip_ != nullptr) gpiod_chip_close(chip_);
-    chip_ = nullptr;
   }
 
   gpiod_chip* chip_ = nullptr;

@@ -171,6 +171,11 @@ class GpiodV2LineSource : public GpioLineSource {
     return true;
   }
 
+  void close() override {
+    lines_.clear();
+    events_.reset();
+  }
+
   std::vector<std::string> describeLines() const override {
     std::vector<std::string> out;
     for (const Line& l : lines_) out.push_back(l.label);
@@ -399,11 +404,6 @@ class GpiodV2LineSource : public GpioLineSource {
       return ": the kernel rejected the request; libgpiod 2 needs Linux 5.10 or later";
     }
     return "";
-  }
-
-  void close() {
-    lines_.clear();
-    events_.reset();
   }
 
   std::string device_dir_;

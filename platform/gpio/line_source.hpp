@@ -39,7 +39,8 @@ struct EdgeEvent {
 
 // Where the lines come from: libgpiod 1.6 (gpiod_v1_backend.cpp), libgpiod 2.x
 // (gpiod_v2_backend.cpp), a build without libgpiod, or a scripted source. Every call is
-// non-blocking.
+// non-blocking. After the lines are lost the quality switch calls close() and, later, open()
+// again: a source must be re-openable.
 class GpioLineSource {
  public:
   virtual ~GpioLineSource() = default;
@@ -50,6 +51,9 @@ class GpioLineSource {
   // Appends the edges queued since the last call, never waiting for one. false when the lines
   // are lost (chip removed, read error), with the reason.
   virtual bool readEvents(std::vector<EdgeEvent>* events, std::string* error) = 0;
+  // Releases the lines and the chip now (open() does so first too). A source holding nothing
+  // keeps the default.
+  virtual void close() {}
   // What open() resolved, e.g. `gpiochip0 [pinctrl-bcm2711] line 17 "GPIO17"`, one per line.
   virtual std::vector<std::string> describeLines() const = 0;
 };

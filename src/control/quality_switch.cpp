@@ -1,5 +1,6 @@
 #include "control/quality_switch.hpp"
 
+#include <algorithm>
 #include <sstream>
 
 namespace skin {
@@ -55,6 +56,16 @@ GpioLineRequest lineRequestFor(const QualitySwitchWiring& wiring) {
   return request;
 }
 
+void ReopenBackoff::start(int64_t now_ns) {
+  delay_ns_ = kFirstDelayNs;
+  next_try_ns_ = now_ns + delay_ns_;
+}
+
+void ReopenBackoff::failed(int64_t now_ns) {
+  delay_ns_ = std::min(2 * delay_ns_, kMaxDelayNs);
+  next_try_ns_ = now_ns + delay_ns_;
+}
+
 QualitySwitch::QualitySwitch(const BoardConfig& board, std::unique_ptr<GpioLineSource> source,
                              int64_t now_ns)
     : wiring_(board.quality_switch),
@@ -65,13 +76,9 @@ QualitySwitch::QualitySwitch(const BoardConfig& board, std::unique_ptr<GpioLineS
       current_preset_(board.default_preset) {
   if (!wiring_.enabled || !source_) return;
   std::string error;
-  if (!source_->open(lineRequestFor(wiring_), &error)) {
-    fault(error, "staying on the board's default preset");
-    return;
-  }
   unsigned levels = 0;
-  if (!source_->readLevels(&levels, &error)) {
-    fault(error, "staying on the board's default preset");
+  if (!openAndRead(&levels, &error)) {
+    beginOutage(error, "staying on the board's default preset", now_ns);
     return;
   }
   debouncer_.reset(levels, now_ns);
@@ -79,19 +86,62 @@ QualitySwitch::QualitySwitch(const BoardConfig& board, std::unique_ptr<GpioLineS
   active_ = true;
 }
 
-void QualitySwitch::fault(const std::string& what, const char* consequence) {
+bool QualitySwitch::openAndRead(unsigned* levels, std::string* error) {
+  if (source_->open(lineRequestFor(wiring_), error) && source_->readLevels(levels, error)) {
+    return true;
+  }
+  source_->close();  // a half-open request must not hold the line until the next try
+  return false;
+}
+
+void QualitySwitch::beginOutage(const std::string& what, const char* consequence, int64_t now_ns) {
   active_ = false;
+  ++counts_.outages;
+  counts_.lost_now = true;
+  attempts_this_outage_ = 0;
+  last_error_ = what;
+  backoff_.start(now_ns);
+  source_->close();  // releases the lines and the chip now, not at the next try
   warnings_.push_back("quality switch: " + what + "; " + consequence + " '" + current_preset_ +
-                      "'");
-  source_.reset();  // releases the lines and the chip now, not at exit
+                      "' and trying the lines again after 0.5 s, doubling to 8 s");
+}
+
+std::optional<std::string> QualitySwitch::tryReopen(int64_t now_ns) {
+  ++counts_.reopen_attempts;
+  ++attempts_this_outage_;
+  std::string error;
+  unsigned levels = 0;
+  if (!openAndRead(&levels, &error)) {
+    last_error_ = error;
+    backoff_.failed(now_ns);
+    return std::nullopt;
+  }
+  ++counts_.reopens;
+  counts_.lost_now = false;
+  active_ = true;
+  debouncer_.reset(levels, now_ns);
+  // The switch may have been moved while its lines were away: the position read now counts.
+  const std::string& selected = wiring_.positions.at(debouncer_.levels());
+  warnings_.push_back(
+      "quality switch: lines re-opened after " + std::to_string(attempts_this_outage_) +
+      (attempts_this_outage_ == 1 ? " try" : " tries") + " (outage " +
+      std::to_string(counts_.outages) + "); reads " +
+      bits(debouncer_.levels(), wiring_.lines.size()) + ", preset '" + selected + "'");
+  if (selected == current_preset_) return std::nullopt;
+  current_preset_ = selected;
+  return current_preset_;
 }
 
 std::optional<std::string> QualitySwitch::pollPresetChange(int64_t now_ns) {
+  if (counts_.lost_now) {
+    if (!backoff_.due(now_ns)) return std::nullopt;
+    return tryReopen(now_ns);
+  }
   if (!active_) return std::nullopt;
   scratch_.clear();
   std::string error;
   if (!source_->readEvents(&scratch_, &error)) {
-    fault(error, "switch ignored from now on, keeping preset");
+    beginOutage(error, "keeping preset", now_ns);
     return std::nullopt;
   }
   for (const EdgeEvent& e : scratch_) debouncer_.onEdge(e);
@@ -112,6 +162,10 @@ std::vector<std::string> QualitySwitch::takeWarnings() {
 std::string QualitySwitch::describe() const {
   if (!wiring_.enabled) return "no quality switch; preset '" + current_preset_ + "'";
   std::string line = "quality switch: " + wiringSummary(wiring_);
+  if (counts_.lost_now) {
+    return line + ": lost (" + last_error_ + "), trying again with back-off; preset '" +
+           current_preset_ + "'";
+  }
   if (!active_) return line + ": not in use; preset '" + current_preset_ + "'";
   return line + ": reads " + bits(debouncer_.levels(), wiring_.lines.size()) + ", preset '" +
          current_preset_ + "'";

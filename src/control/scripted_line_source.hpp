@@ -4,6 +4,9 @@
 //
 // Script: one event per line, `<time_ms> <line> <0|1>` (line = selector bit), `#` comments;
 // an optional first line `initial <levels>` gives the levels at start-up (bit i = line i).
+// `<time_ms> gone` removes the chip (the next poll loses the lines and open() fails) until a
+// later `<time_ms> back`, so a board's behaviour while its GPIO chip is away can be rehearsed;
+// edges scripted while it is gone move the switch without being seen until the re-open.
 // Times are on the render's simulated clock: frame n starts at n * 1000 / target_fps ms.
 #pragma once
 

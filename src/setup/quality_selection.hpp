@@ -45,6 +45,10 @@ class QualitySelection {
   std::vector<std::string> takeWarnings();
   // --quality was given while a switch is wired or scripted: the switch is not read.
   bool qualityOverridesSwitch() const { return quality_overrides_switch_; }
+  // The switch's outages and re-opens since it was opened; null when no switch is read.
+  const SwitchFaultCounts* switchFaults() const {
+    return switch_ ? &switch_->faultCounts() : nullptr;
+  }
 
  private:
   std::int64_t nowNs() const;

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdlib>
 #include <deque>
 #include <map>
 #include <memory>
@@ -18,6 +19,7 @@ struct gpiod_line {
   std::string name;
   int physical = -1;
   int fail_errno = 0;
+  int value_errno = 0;
   std::string holder;
   fake_gpiod::Request request;
   int pipe_read = -1;
@@ -83,6 +85,35 @@ gpiod_line* lineByFd(int fd) {
   return nullptr;
 }
 
+// What the backend's event fd does once the chip is gone, by `how`.
+void breakEventFd(fake_gpiod::Removal how, int* read_fd, int* write_fd) {
+  using fake_gpiod::Removal;
+  switch (how) {
+    case Removal::kHangUp:  // no writer left: the read end reports POLLHUP
+      break;
+    case Removal::kPollError: {
+      // The fd number now holds the write end of a pipe without a reader: POLLERR.
+      int orphan[2];
+      if (::pipe2(orphan, O_CLOEXEC) != 0) std::abort();
+      ::close(orphan[0]);
+      ::dup2(orphan[1], *read_fd);
+      ::close(orphan[1]);
+      break;
+    }
+    case Removal::kFdClosed:  // the number is no fd any more: POLLNVAL
+      ::close(*read_fd);
+      *read_fd = -1;
+      break;
+    case Removal::kReadFails: {  // poll says an edge is queued; the read finds the chip gone
+      const char byte = 1;
+      (void)!::write(*write_fd, &byte, 1);
+      return;  // the writer stays, so the read end reports only POLLIN
+    }
+  }
+  if (*write_fd >= 0) ::close(*write_fd);
+  *write_fd = -1;
+}
+
 gpiod_chip* openChip(gpiod_chip* c) {
   ++c->open_count;
   ++state().open_chips;
@@ -146,13 +177,21 @@ void pushEdge(const std::string& chip, unsigned offset, int level, int64_t times
   (void)!::write(l->pipe_write, &byte, 1);
 }
 
-void removeChip(const std::string& chip) {
+void removeChip(const std::string& chip, Removal how) {
   gpiod_chip* c = chipByName(chip);
   c->removed = true;
   for (auto& l : c->lines) {
-    if (l->pipe_write >= 0) ::close(l->pipe_write);  // the read end now reports POLLHUP
-    l->pipe_write = -1;
+    if (l->pipe_read < 0) continue;
+    breakEventFd(how, &l->pipe_read, &l->pipe_write);
   }
+}
+
+void restoreChip(const std::string& chip) {
+  chipByName(chip)->removed = false;
+}
+
+void failValueRead(const std::string& chip, unsigned offset, int err) {
+  lineOf(chip, offset)->value_errno = err;
 }
 
 Request lastRequest(const std::string& chip, unsigned offset) {
@@ -293,6 +332,10 @@ int gpiod_line_get_value(struct gpiod_line* line) {
   }
   if (!line->request.requested) {
     errno = EPERM;
+    return -1;
+  }
+  if (line->value_errno != 0) {
+    errno = line->value_errno;
     return -1;
   }
   return physicalLevel(line) ^ (activeLow(line) ? 1 : 0);

@@ -22,8 +22,20 @@ void failRequest(const std::string& chip, unsigned offset, int err, const std::s
 // The pin changes to `level` at `timestamp_ns`: queues an edge event when the line is
 // requested for events (as the kernel does) and changes what gpiod_line_get_value returns.
 void pushEdge(const std::string& chip, unsigned offset, int level, int64_t timestamp_ns);
-// The chip's device goes away: event fds hang up, reads fail with ENODEV.
-void removeChip(const std::string& chip);
+// How the chip's device goes away, as the backend sees it on its next poll and read.
+enum class Removal {
+  kHangUp,     // event fds hang up (POLLHUP), reads fail with ENODEV
+  kPollError,  // event fds report POLLERR
+  kFdClosed,   // event fds are closed under the backend: POLLNVAL, reads fail with EBADF
+  kReadFails,  // an edge is queued (POLLIN) but the read fails with ENODEV
+};
+// The chip's device goes away; opens, requests and value reads fail with ENODEV until
+// restoreChip().
+void removeChip(const std::string& chip, Removal how = Removal::kHangUp);
+// The chip comes back (re-plugged, driver reloaded): it opens and its lines can be requested.
+void restoreChip(const std::string& chip);
+// gpiod_line_get_value on this line fails with `err` (0: reads again).
+void failValueRead(const std::string& chip, unsigned offset, int err);
 
 struct Request {
   bool requested = false;

@@ -22,6 +22,7 @@ struct FakeLine {
   std::string name;
   int physical = -1;
   int fail_errno = 0;
+  int value_errno = 0;
   std::string holder;
   fake_gpiod_v2::Request last;
   gpiod_line_request* live = nullptr;  // the request holding the line now
@@ -141,6 +142,34 @@ void closePipe(int* fd) {
   *fd = -1;
 }
 
+// What a request's fd does once the chip is gone, by `how`.
+void breakRequestFd(fake_gpiod_v2::Removal how, int* read_fd, int* write_fd) {
+  using fake_gpiod_v2::Removal;
+  switch (how) {
+    case Removal::kHangUp:  // no writer left: the read end reports POLLHUP
+      break;
+    case Removal::kPollError: {
+      // The fd number now holds the write end of a pipe without a reader: POLLERR.
+      int orphan[2];
+      if (::pipe2(orphan, O_CLOEXEC) != 0) std::abort();
+      ::close(orphan[0]);
+      ::dup2(orphan[1], *read_fd);
+      ::close(orphan[1]);
+      break;
+    }
+    case Removal::kFdClosed:  // the number is no fd any more: POLLNVAL
+      ::close(*read_fd);
+      *read_fd = -1;
+      break;
+    case Removal::kReadFails: {  // poll says an edge is queued; the read finds the chip gone
+      const char byte = 1;
+      (void)!::write(*write_fd, &byte, 1);
+      return;  // the writer stays, so the read end reports only POLLIN
+    }
+  }
+  closePipe(write_fd);
+}
+
 template <typename T>
 T* counted(T* object) {
   ++state().live_objects;
@@ -220,13 +249,24 @@ void pushEdge(const std::string& chip, unsigned offset, int level, int64_t times
   (void)!::write(l->live->pipe_write, &byte, 1);
 }
 
-void removeChip(const std::string& chip) {
+void removeChip(const std::string& chip, Removal how) {
   FakeChip* c = chipByName(chip);
   c->removed = true;
   std::filesystem::remove(state().dev_dir + "/" + chip);
   for (FakeLine& l : c->lines) {
-    if (l.live != nullptr) closePipe(&l.live->pipe_write);  // the read end now reports POLLHUP
+    if (l.live != nullptr && l.live->pipe_read >= 0) {
+      breakRequestFd(how, &l.live->pipe_read, &l.live->pipe_write);
+    }
   }
+}
+
+void restoreChip(const std::string& chip) {
+  chipByName(chip)->removed = false;
+  std::ofstream(state().dev_dir + "/" + chip).put('\n');
+}
+
+void failValueRead(const std::string& chip, unsigned offset, int err) {
+  lineOf(chip, offset)->value_errno = err;
 }
 
 Request lastRequest(const std::string& chip, unsigned offset) {
@@ -465,6 +505,10 @@ enum gpiod_line_value gpiod_line_request_get_value(struct gpiod_line_request* re
   const gpiod_line_settings* s = settingsIn(request, offset);
   if (s == nullptr) {
     errno = EINVAL;
+    return GPIOD_LINE_VALUE_ERROR;
+  }
+  if (request->chip->lines[offset].value_errno != 0) {
+    errno = request->chip->lines[offset].value_errno;
     return GPIOD_LINE_VALUE_ERROR;
   }
   const int logical = physicalLevel(request->chip->lines[offset]) ^ (s->active_low ? 1 : 0);

@@ -29,8 +29,20 @@ void failRequest(const std::string& chip, unsigned offset, int err, const std::s
 // The pin changes to `level` at `timestamp_ns`: queues an edge event when the line is
 // requested with edge detection (as the kernel does) and changes what get_value returns.
 void pushEdge(const std::string& chip, unsigned offset, int level, int64_t timestamp_ns);
-// The chip's device goes away: its file disappears, request fds hang up, reads fail with ENODEV.
-void removeChip(const std::string& chip);
+// How the chip's device goes away, as the backend sees it on its next poll and read.
+enum class Removal {
+  kHangUp,     // request fds hang up (POLLHUP), reads fail with ENODEV
+  kPollError,  // request fds report POLLERR
+  kFdClosed,   // request fds are closed under the backend: POLLNVAL
+  kReadFails,  // an edge is queued (POLLIN) but the read fails with ENODEV
+};
+// The chip's device goes away: its file disappears; opens, requests and value reads fail
+// until restoreChip().
+void removeChip(const std::string& chip, Removal how = Removal::kHangUp);
+// The chip comes back (re-plugged, driver reloaded): its file is there again and it opens.
+void restoreChip(const std::string& chip);
+// gpiod_line_request_get_value on this line fails with `err` (0: reads again).
+void failValueRead(const std::string& chip, unsigned offset, int err);
 
 // What the line settings of the last request of a line said, in the header's enum values.
 struct Request {
