@@ -41,8 +41,11 @@ elseif(SKIN_GPIOD_API STREQUAL "2")
 else()
   message(FATAL_ERROR "SKIN_GPIOD_API is '${SKIN_GPIOD_API}'; use AUTO, 1 or 2")
 endif()
-pkg_check_modules(DRM IMPORTED_TARGET libdrm)
+# The KMS output: libdrm 2.4.112 is the first with drmModeGetConnectorTypeName (Debian 12 has
+# 2.4.114); libudev (optional) wakes the wait for a display on hotplug instead of a timer.
+pkg_check_modules(DRM IMPORTED_TARGET libdrm>=2.4.112)
 pkg_check_modules(GBM IMPORTED_TARGET gbm)
+pkg_check_modules(UDEV IMPORTED_TARGET libudev)
 if(SKIN_WITH_OSMESA)
   pkg_check_modules(OSMESA IMPORTED_TARGET osmesa)
 endif()
@@ -154,14 +157,26 @@ endif()
 target_compile_options(skin_platform PRIVATE ${SKIN_WARNINGS})
 
 # The kiosk's display output: EGL on GBM with DRM/KMS (kmscube's way) when libdrm and libgbm are
-# found, else a stub whose --output kms says the build has none.
+# found, else a stub whose --output kms says the build has none. Card selection, DRM master,
+# framebuffers, pacing and hotplug (kms_card, kms_scanout) are logic over the DrmApi seam and
+# always built, so the fake-DRM tests run in every tree; drm_api.cpp is the one file with the
+# libdrm/GBM/udev calls. systemd_notify speaks sd_notify's socket protocol (no libsystemd).
+add_library(skin_kms STATIC platform/kms_card.cpp platform/kms_scanout.cpp
+                            platform/systemd_notify.cpp)
+target_link_libraries(skin_kms PUBLIC skin_platform)
 if(DRM_FOUND AND GBM_FOUND)
-  add_library(skin_kms STATIC platform/kms_output.cpp)
-  target_link_libraries(skin_kms PUBLIC skin_platform PkgConfig::DRM PkgConfig::GBM)
+  message(STATUS "skin-es: libdrm ${DRM_VERSION}, gbm ${GBM_VERSION}: building the KMS output")
+  target_sources(skin_kms PRIVATE platform/kms_output.cpp platform/drm_api.cpp)
+  target_link_libraries(skin_kms PRIVATE PkgConfig::DRM PkgConfig::GBM)
+  if(UDEV_FOUND)
+    target_link_libraries(skin_kms PRIVATE PkgConfig::UDEV)
+    target_compile_definitions(skin_kms PRIVATE SKIN_HAVE_UDEV=1)
+  else()
+    message(STATUS "skin-es: libudev not found: the kiosk re-probes for a display every second")
+  endif()
 else()
-  message(STATUS "skin-es: libdrm/libgbm not found: no KMS output for the kiosk")
-  add_library(skin_kms STATIC platform/no_kms_output.cpp)
-  target_link_libraries(skin_kms PUBLIC skin_platform)
+  message(STATUS "skin-es: libdrm >= 2.4.112 / libgbm not found: no KMS output for the kiosk")
+  target_sources(skin_kms PRIVATE platform/no_kms_output.cpp)
 endif()
 target_compile_options(skin_kms PRIVATE ${SKIN_WARNINGS})
 

@@ -10,6 +10,8 @@ packages=(
   libosmesa6-dev                                        # OSMesa fallback (optional at build)
   libglm-dev libtinygltf-dev nlohmann-json3-dev libstb-dev libcli11-dev
   libgpiod-dev libdrm-dev libgbm-dev                    # libgpiod 1.6 (switch); KMS/GBM kiosk output
+  libudev-dev                                           # kiosk: hotplug events (optional at build)
+  systemd                                               # systemd-analyze verify of the kiosk unit
   python3-glad                                          # GL loader generator
   libgtest-dev
   python3-matplotlib python3-numpy                      # scripts/make_readme_pictures.sh

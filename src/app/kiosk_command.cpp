@@ -1,6 +1,7 @@
 #include "app/kiosk_command.hpp"
 
 #include "app/cli_common.hpp"
+#include "app/program_cache_option.hpp"
 
 #include <cstdlib>
 
@@ -67,6 +68,13 @@ void addKioskOptions(CLI::App& command, KioskOptions* o) {
                      "--gpio-script`); frame n is at n*1000/target_fps ms");
   command.add_flag("--no-pacing{false}", o->pace,
                    "Headless: render as fast as possible instead of sleeping to target_fps");
+  command
+      .add_option("--display-timeout", o->display_timeout_s,
+                  "--output kms: seconds to wait for a DRM device and a connected display "
+                  "(0 = forever, as the systemd unit runs it)")
+      ->check(CLI::Range(0.0, 1e9))
+      ->default_str("5");
+  addProgramCacheOption(command, ProgramCacheDefault::kUserCacheFolder);
 }
 
 int runKioskCommand(const KioskOptions& options) {

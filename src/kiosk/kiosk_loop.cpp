@@ -9,6 +9,7 @@
 #include <cstring>
 #include <iomanip>
 #include <iostream>
+#include <new>
 #include <optional>
 #include <sstream>
 #include <thread>
@@ -71,6 +72,9 @@ class KioskLoop {
     } catch (const ConfigError& e) {
       log(std::string("skinrender: ") + e.what());
       return 2;
+    } catch (const KmsMasterError& e) {
+      log(std::string("skinrender: ") + e.what());
+      return kKmsMasterBusyExitCode;
     } catch (const KmsUnavailableError& e) {
       log(std::string("skinrender: ") + e.what());
       return 2;
@@ -100,6 +104,7 @@ class KioskLoop {
   void prepare() {
     std::string error;
     if (!parseOutputChoice(o_.output, &output_, &error)) throw BadOption(error);
+    output_.kms_spec.display_timeout_s = o_.display_timeout_s;
     board_ = loadBoard(o_.board, qualityRequest());
     if (!o_.pose_script.empty()) {
       try {
@@ -117,7 +122,7 @@ class KioskLoop {
       if (stat(o_.dump_dir.c_str(), &info) != 0 || !S_ISDIR(info.st_mode)) {
         throw BadOption("--dump-every " + o_.dump_dir + ": not a directory");
       }
-      dumper_ = std::make_unique<FrameDumper>(o_.dump_dir, o_.keep);
+      dumper_ = std::make_unique<FrameDumper>(o_.dump_dir, o_.keep, h_.dump_write);
     }
     scene_ = makeDefaultHeadScene(o_.head);
     key_light_ = 0;
@@ -140,6 +145,14 @@ class KioskLoop {
 
   // The preset: --quality, else the switch's position, else the board's default.
   void openSwitch(std::unique_ptr<GpioLineSource> source) {
+    // The counts of the switch being replaced go into the run's totals before it is gone.
+    if (quality_) {
+      if (const SwitchFaultCounts* faults = quality_->switchFaults()) {
+        gpio_totals_.outages += faults->outages;
+        gpio_totals_.reopen_attempts += faults->reopen_attempts;
+        gpio_totals_.reopens += faults->reopens;
+      }
+    }
     quality_.reset();  // releases the GPIO lines before they are requested again
     quality_.emplace(board_, qualityRequest(), std::move(source), &switch_clock_);
     for (const auto& w : quality_->takeWarnings()) warn(w);
@@ -151,6 +164,7 @@ class KioskLoop {
     releaseGpu();
     attempts_.clear();
     gpu_.display = openKioskDisplay(output_, platformFor(board_, o_.platform), &attempts_);
+    gpu_.display->setTargetFps(board_.target_fps);
     gpu_.caps = detectCapabilities(gpu_.display->context());
     if (first) {
       log("skinrender: kiosk on " + std::string(gpu_.display->context().platformName()) + " (" +
@@ -235,6 +249,7 @@ class KioskLoop {
   }
 
   void pollSwitch(std::int64_t frame) {
+    if (!quality_) return;  // a reload that failed between releasing and re-opening the switch
     switch_clock_.setMs(frameClockS(frame) * 1000.0);
     if (auto change = quality_->pollPresetChange()) {
       preset_ = *change;
@@ -246,28 +261,67 @@ class KioskLoop {
     for (const auto& w : quality_->takeWarnings()) warn(w);
   }
 
-  // SIGHUP. Whatever bad input can break is checked before the board in use is touched, so a
-  // broken file costs one warning and changes nothing. A GL error while the new renderer is
-  // built reaches the frame's recovery, which brings the new board up on a fresh context.
-  void reloadBoard(std::int64_t frame) {
-    BoardConfig fresh;
+  // The clock the error log's period runs on: the frame clock where motion uses it, so a test
+  // run is the same at any speed.
+  double errorClockS(std::int64_t frame) const {
+    if (o_.frame_clock) return frameClockS(frame);
+    return std::chrono::duration<double>(Clock::now() - start_).count();
+  }
+
+  // Counts an error that needs no recovery and logs it as the rate limit allows.
+  void logError(KioskErrorKind kind, std::int64_t frame, const std::string& what) {
+    const std::string line = errors_.record(kind, what, errorClockS(frame));
+    if (!line.empty()) warn(line);
+  }
+
+  struct FreshBoard {
+    BoardConfig board;
     std::unique_ptr<GpioLineSource> source;
+  };
+
+  // SIGHUP, first half: everything that bad input (or memory running out) can break happens
+  // before the board in use is touched, so a refused reload costs one warning and changes
+  // nothing. Never throws. A file's own errors are answered on every SIGHUP (a person sent it
+  // and needs the reason); anything else is logged as the rate limit allows. Both are counted.
+  std::optional<FreshBoard> readFreshBoard(std::int64_t frame) {
+    std::string why;
+    bool bad_input = false;
     try {
-      fresh = loadBoard(o_.board, qualityRequest());
-      source = switchSourceFor(fresh);
+      FreshBoard fresh;
+      fresh.board = loadBoard(o_.board, qualityRequest());
+      fresh.source = switchSourceFor(fresh.board);
+      if (h_.before_reload) h_.before_reload(frame);
+      return fresh;
     } catch (const ConfigError& e) {
-      warn(std::string("SIGHUP: ") + e.what() + "; keeping the board config in use");
-      return;
+      why = e.what();
+      bad_input = true;
     } catch (const BadOption& e) {
-      warn(std::string("SIGHUP: ") + e.what() + "; keeping the board config in use");
-      return;
+      why = e.what();
+      bad_input = true;
+    } catch (const std::bad_alloc&) {
+      why = "out of memory (std::bad_alloc)";
+    } catch (const std::exception& e) {
+      why = e.what();
+    } catch (...) {
+      why = "an exception that is not a std::exception";
     }
+    const std::string line = errors_.record(KioskErrorKind::kReload,
+                                            "SIGHUP: " + why + "; keeping the board config in use",
+                                            errorClockS(frame), bad_input);
+    if (!line.empty()) warn(line);
+    return std::nullopt;
+  }
+
+  // SIGHUP, second half, inside the frame's recovery scope: a GL error while the new renderer
+  // is built brings the new board up on a fresh context.
+  void adoptBoard(std::int64_t frame, FreshBoard fresh) {
     // The frame clock goes on from now at the new rate rather than jumping to frame / new_fps.
     clock_origin_s_ = frameClockS(frame);
     clock_origin_frame_ = frame;
-    board_ = std::move(fresh);
+    board_ = std::move(fresh.board);
     period_ = framePeriod();
-    openSwitch(std::move(source));
+    if (gpu_.display) gpu_.display->setTargetFps(board_.target_fps);
+    openSwitch(std::move(fresh.source));
     for (const auto& w : fitBoard()) warn(w);
     buildRenderer();
     ++report_->reloads;
@@ -275,28 +329,74 @@ class KioskLoop {
         ", preset " + preset_ + ", target " + std::to_string(board_.target_fps) + " fps");
   }
 
-  // A GL error or a lost context: everything on the context goes, a new one comes up.
-  // Returns false once recovery has failed kConsecutiveLimit times in a row.
-  bool recover(std::int64_t frame, const std::string& why) {
+  // An error in a frame: everything on the context goes, a new one comes up. Returns false once
+  // recovery has failed kConsecutiveLimit times in a row.
+  bool recover(KioskErrorKind kind, std::int64_t frame, const std::string& why) {
     ++report_->recoveries;
     ++consecutive_failures_;
-    warn("frame " + std::to_string(frame) + ": " + why +
-         "; rebuilding the context and every GPU resource (recovery " +
-         std::to_string(report_->recoveries) + ")");
+    logError(kind, frame,
+             "frame " + std::to_string(frame) + ": " + why +
+                 "; rebuilding the context and every GPU resource (recovery " +
+                 std::to_string(report_->recoveries) + ")");
     constexpr int kConsecutiveLimit = 3;
     while (consecutive_failures_ <= kConsecutiveLimit) {
+      std::string failure;
       try {
+        if (h_.before_recovery) h_.before_recovery();
         bringUp(/*first=*/false);
         return true;
-      } catch (const std::runtime_error& e) {
-        warn(std::string("recovery failed: ") + e.what());
-        ++consecutive_failures_;
-        std::this_thread::sleep_for(std::chrono::milliseconds(100 * consecutive_failures_));
+      } catch (const KmsMasterError& e) {
+        // Another process took the display: rebuilding again cannot fix that; the unit's log
+        // must tell it apart from a GPU fault.
+        log(std::string("skinrender: ") + e.what());
+        master_busy_ = true;
+        return false;
+      } catch (const std::exception& e) {
+        failure = e.what();
+      } catch (...) {
+        failure = "an exception that is not a std::exception";
       }
+      warn("recovery failed: " + failure);
+      ++consecutive_failures_;
+      std::this_thread::sleep_for(std::chrono::milliseconds(100 * consecutive_failures_));
     }
     log("skinrender: giving up after " + std::to_string(kConsecutiveLimit) +
         " failed recoveries in a row");
     return false;
+  }
+
+  // The read-back and the write; false only when the recovery after a GL error failed.
+  bool dumpFrame(std::int64_t frame) {
+    const std::string what = "frame " + std::to_string(frame) + ": dump: ";
+    std::string gl_error;
+    try {
+      if (h_.before_dump) h_.before_dump(frame);
+      const std::string w = dumper_->dump(frame, width_, height_, gpu_.renderer->finalImageRgba8());
+      if (!w.empty()) {
+        warn(w);
+        ++report_->dump_warnings;
+      }
+      return true;
+    } catch (const GlError& e) {
+      gl_error = e.what();
+    } catch (const std::bad_alloc&) {
+      logError(KioskErrorKind::kDump, frame,
+               what + "out of memory (std::bad_alloc); frame not dumped, rendering goes on");
+      return true;
+    } catch (const std::exception& e) {
+      logError(KioskErrorKind::kDump, frame,
+               what + e.what() + "; frame not dumped, rendering goes on");
+      return true;
+    } catch (...) {
+      logError(KioskErrorKind::kDump, frame,
+               what +
+                   "an exception that is not a std::exception; frame not dumped, rendering "
+                   "goes on");
+      return true;
+    }
+    // After a GL error the context's state is unknown, as after one in the frame.
+    return recover(KioskErrorKind::kDump, frame,
+                   "dump: GL error: " + gl_error + ", frame not dumped");
   }
 
   // The renderer's objects go while their context is still current, then the context.
@@ -317,8 +417,13 @@ class KioskLoop {
     while (!stopRequested() && (o_.frames == 0 || frame < o_.frames)) {
       const auto frame_start = Clock::now();
       FrameStats stats;
+      std::optional<FreshBoard> fresh;
+      if (h_.reload && h_.reload->exchange(false)) fresh = readFreshBoard(frame);
+      // Whatever a frame throws is caught here: the loop must outlive any one bad frame. The frame
+      // is tried again on the rebuilt context.
+      std::optional<std::pair<KioskErrorKind, std::string>> failure;
       try {
-        if (h_.reload && h_.reload->exchange(false)) reloadBoard(frame);
+        if (fresh) adoptBoard(frame, std::move(*fresh));
         pollSwitch(frame);
         if (h_.before_frame) h_.before_frame(frame);
         applyMotion(frame);
@@ -328,35 +433,52 @@ class KioskLoop {
         }
         gpu_.display->present(*gpu_.renderer, width_, height_);
       } catch (const GlError& e) {
-        if (!recover(frame, std::string("GL error: ") + e.what())) return 1;
-        continue;
+        failure.emplace(KioskErrorKind::kGl, std::string("GL error: ") + e.what());
+      } catch (const KmsMasterError& e) {
+        log(std::string("skinrender: frame ") + std::to_string(frame) + ": " + e.what());
+        master_busy_ = true;
+        failure.emplace(KioskErrorKind::kPlatform, e.what());
       } catch (const PlatformError& e) {
-        if (!recover(frame, e.what())) return 1;
+        failure.emplace(KioskErrorKind::kPlatform, e.what());
+      } catch (const std::bad_alloc&) {
+        failure.emplace(KioskErrorKind::kOther, "out of memory (std::bad_alloc)");
+      } catch (const std::exception& e) {
+        failure.emplace(KioskErrorKind::kOther, e.what());
+      } catch (...) {
+        failure.emplace(KioskErrorKind::kOther, "an exception that is not a std::exception");
+      }
+      if (failure) {
+        // Not only after GL errors: where another exception left the frame's GPU state is not
+        // known either, and a rebuild is what brings every kind back to a known one.
+        if (master_busy_) return kKmsMasterBusyExitCode;
+        if (!recover(failure->first, frame, failure->second)) {
+          return master_busy_ ? kKmsMasterBusyExitCode : 1;
+        }
         continue;
       }
       consecutive_failures_ = 0;
+      // The frame's own cost: on a display, present() waits for the flip the pacing asks for,
+      // and that wait is the refresh period, not the renderer's.
       const double work_ms =
-          std::chrono::duration<double, std::milli>(Clock::now() - frame_start).count();
+          std::max(0.0, std::chrono::duration<double, std::milli>(Clock::now() - frame_start)
+                                .count() -
+                            gpu_.display->lastPresentWaitMs());
       // As kmscube does, the first frame (shader compilation, first use) is not timed.
       if (frame > 0) {
         total_.add(work_ms);
         window_.add(work_ms);
+        const double interval_ms = gpu_.display->lastPresentIntervalMs();
+        if (interval_ms > 0.0) present_interval_.add(interval_ms);
       }
       ++window_frames;
       report_->reused_frames += stats.light_map_reused;
       report_->lod_frames[static_cast<int>(stats.lod)]++;
       last_lod_ = stats.lod;
       if (h_.on_frame) h_.on_frame(frame, *gpu_.renderer, stats);
-      if (dumper_ && frame % o_.dump_every == 0) {
-        const std::string w =
-            dumper_->dump(frame, width_, height_, gpu_.renderer->finalImageRgba8());
-        if (!w.empty()) {
-          warn(w);
-          ++report_->dump_warnings;
-        }
-      }
+      const bool dump_this_frame = dumper_ && frame % o_.dump_every == 0;
       ++frame;
-      report_->frames = frame;
+      report_->frames = frame;  // rendered, whatever becomes of its dump
+      if (dump_this_frame && !dumpFrame(frame - 1)) return 1;
 
       const auto now = Clock::now();
       const double window_s = o_.frame_clock
@@ -388,12 +510,59 @@ class KioskLoop {
     return "skinrender: kiosk: " + fixed(fps, 1) + " fps, frame p50 " +
            fixed(h.percentileMs(0.5), 1) + " ms p99 " + fixed(h.percentileMs(0.99), 1) +
            " ms, preset " + preset_ + ", LOD " + lodName(last_lod_) + ", reuse " + fixed(reuse, 0) +
-           "%, recoveries " + std::to_string(report_->recoveries) + ", frames " +
-           std::to_string(report_->frames);
+           "%, recoveries " + std::to_string(report_->recoveries) + ", errors " +
+           std::to_string(errorTotal()) + ", frames " + std::to_string(report_->frames);
+  }
+
+  std::int64_t errorTotal() const {
+    std::int64_t total = 0;
+    for (int k = 0; k < kKioskErrorKinds; ++k)
+      total += errors_.count(static_cast<KioskErrorKind>(k));
+    return total;
+  }
+
+  nlohmann::json errorCounts() const {
+    nlohmann::json counts = nlohmann::json::object();
+    for (int k = 0; k < kKioskErrorKinds; ++k) {
+      const auto kind = static_cast<KioskErrorKind>(k);
+      counts[kioskErrorKindName(kind)] = errors_.count(kind);
+    }
+    return counts;
   }
 
   void writeStats(double fps, const FrameTimeHistogram& window) {
     if (o_.stats_json.empty()) return;
+    try {
+      writeStatsFile(fps, window);
+    } catch (const std::exception& e) {  // bad_alloc building the document: the next one may do
+      logError(KioskErrorKind::kOther, report_->frames,
+               std::string("--stats-json ") + o_.stats_json + ": " + e.what());
+    }
+  }
+
+  // The run's GPIO outages: the totals of the switches a reload replaced plus the current one.
+  SwitchFaultCounts gpioFaults() const {
+    SwitchFaultCounts all = gpio_totals_;
+    all.lost_now = false;
+    if (quality_) {
+      if (const SwitchFaultCounts* faults = quality_->switchFaults()) {
+        all.outages += faults->outages;
+        all.reopen_attempts += faults->reopen_attempts;
+        all.reopens += faults->reopens;
+        all.lost_now = faults->lost_now;
+      }
+    }
+    return all;
+  }
+  nlohmann::json gpioFaultsJson() const {
+    const SwitchFaultCounts all = gpioFaults();
+    return {{"outages", all.outages},
+            {"reopen_attempts", all.reopen_attempts},
+            {"reopens", all.reopens},
+            {"lost_now", all.lost_now}};
+  }
+
+  void writeStatsFile(double fps, const FrameTimeHistogram& window) {
     nlohmann::json stats = {
         {"board", board_.name},
         {"preset", preset_},
@@ -404,6 +573,11 @@ class KioskLoop {
         {"target_fps", board_.target_fps},
         {"frame_ms", {{"p50", window.percentileMs(0.5)}, {"p99", window.percentileMs(0.99)}}},
         {"frame_ms_total", {{"p50", total_.percentileMs(0.5)}, {"p99", total_.percentileMs(0.99)}}},
+        // Between flips on a display (the pacing's result); empty headless.
+        {"present_interval_ms",
+         {{"p50", present_interval_.percentileMs(0.5)},
+          {"p99", present_interval_.percentileMs(0.99)},
+          {"count", present_interval_.count()}}},
         {"lod", lodName(last_lod_)},
         {"lod_frames",
          {{"near", report_->lod_frames[0]},
@@ -415,7 +589,14 @@ class KioskLoop {
         {"reloads", report_->reloads},
         {"dumps",
          {{"written", dumper_ ? dumper_->written() : 0},
-          {"failed", dumper_ ? dumper_->failed() : 0}}},
+          {"failed", dumper_ ? dumper_->failed() : 0},
+          {"evicted", dumper_ ? dumper_->evicted() : 0}}},
+        {"errors", errorCounts()},
+        {"gpio", gpioFaultsJson()},
+        {"reset_notification",
+         {{"active", gpu_.display && gpu_.display->context().resetNotification()},
+          {"mechanism", gpu_.display ? gpu_.display->context().resetNotificationMechanism()
+                                     : std::string("none: no context")}}},
         {"live_gl_objects", liveGlObjects()},
         {"resident_bytes", residentBytes()},
         {"gl_renderer", gpu_.caps.renderer},
@@ -437,7 +618,15 @@ class KioskLoop {
     if (dumper_) {
       report_->dumps_written = dumper_->written();
       report_->dumps_failed = dumper_->failed();
+      report_->dumps_evicted = dumper_->evicted();
     }
+    for (int k = 0; k < kKioskErrorKinds; ++k) {
+      report_->errors[k] = errors_.count(static_cast<KioskErrorKind>(k));
+    }
+    const SwitchFaultCounts gpio = gpioFaults();
+    report_->gpio_outages = gpio.outages;
+    report_->gpio_reopen_attempts = gpio.reopen_attempts;
+    report_->gpio_reopens = gpio.reopens;
     const double wall_s = std::chrono::duration<double>(Clock::now() - start_).count();
     log(statusLine(static_cast<double>(report_->frames) / std::max(wall_s, 1e-9), total_) +
         (report_->stopped ? " (stopped by signal)" : " (frame limit)"));
@@ -473,9 +662,13 @@ class KioskLoop {
   std::int64_t clock_origin_frame_ = 0;
   FrameTimeHistogram total_;
   FrameTimeHistogram window_;
+  FrameTimeHistogram present_interval_;  // display only: time between presented frames
+  bool master_busy_ = false;             // another process holds DRM master: exit 3
   LodLevel last_lod_ = LodLevel::kNear;
   int consecutive_failures_ = 0;
   bool stats_warned_ = false;
+  KioskErrorLog errors_;
+  SwitchFaultCounts gpio_totals_;  // of the switches replaced by reloads
 };
 
 }  // namespace

@@ -8,6 +8,8 @@
 #include <optional>
 #include <string>
 
+#include "base/atomic_file.hpp"
+#include "kiosk/kiosk_stats.hpp"
 #include "platform/gl_context.hpp"
 #include "render/renderer.hpp"
 #include "scene/default_head.hpp"
@@ -31,6 +33,9 @@ struct KioskOptions {
   double status_every_s = 5.0;
   std::string gpio_script;
   bool pace = true;  // headless: sleep to the board's target_fps
+  // --output kms: how long to wait for a DRM device and a connected display; 0 = forever (the
+  // systemd unit's choice: a TV switched on late must not leave the kiosk dead).
+  double display_timeout_s = 5.0;
   // Motion, the scripted switch and the status period run on frame time (frame n at
   // n / target_fps s) instead of the wall clock: reproducible runs (tests, soaks).
   bool frame_clock = false;
@@ -45,6 +50,16 @@ struct KioskHooks {
   std::function<void(std::int64_t frame)> before_frame;
   const std::atomic<bool>* stop = nullptr;  // set: finish the frame and leave
   std::atomic<bool>* reload = nullptr;      // set: re-read the board at the frame boundary
+  // Fault injection for tests. Inside the dump's scope, before the read-back (throw GlError as a
+  // failed glReadPixels would):
+  std::function<void(std::int64_t frame)> before_dump;
+  WriteCall dump_write;  // replaces write(2) for dumps (a disk that fills up)
+  // Inside a SIGHUP reload, after the file was read and before the board in use is touched
+  // (throw std::bad_alloc as a reload that ran out of memory would):
+  std::function<void(std::int64_t frame)> before_reload;
+  // At each bring-up during recovery, before the new context (throw PlatformError: a recovery
+  // that fails).
+  std::function<void()> before_recovery;
 };
 
 struct KioskReport {
@@ -53,10 +68,18 @@ struct KioskReport {
   int dump_warnings = 0;
   std::int64_t dumps_written = 0;
   std::int64_t dumps_failed = 0;
+  std::int64_t dumps_evicted = 0;  // removed early to make room after a failed write
+  // What the loop caught, indexed by KioskErrorKind (kiosk_stats.hpp); it went on after each.
+  std::int64_t errors[kKioskErrorKinds] = {};
   std::int64_t reused_frames = 0;
   std::int64_t lod_frames[3] = {0, 0, 0};
   int preset_changes = 0;
   int reloads = 0;
+  // The quality switch's GPIO outages over the whole run (a reload re-opens the switch; its
+  // counts are carried over).
+  int gpio_outages = 0;
+  int gpio_reopen_attempts = 0;
+  int gpio_reopens = 0;
   bool stopped = false;  // by the stop flag (a signal), not the frame limit
   double p50_ms = 0.0;   // whole run, first frame left out (shader compilation)
   double p99_ms = 0.0;
@@ -64,7 +87,12 @@ struct KioskReport {
 };
 
 // Returns the exit code: 0 (stopped or frame limit reached), 1 (GL/platform failure that
-// recovery could not fix), 2 (bad input, including no DRM device for --output kms).
+// recovery could not fix), 2 (bad input, including no DRM device or display for --output kms
+// within display_timeout_s), kKmsMasterBusyExitCode (3: another process holds DRM master). Once the
+// loop runs, whatever a frame, a dump or a reload throws is counted in KioskReport::errors and
+// the stats file, logged at most once per kind per minute, and the loop goes on; an error in a
+// frame (or a dump's GL error) rebuilds the context and every GPU resource first, and only
+// recovery failing three times in a row ends the run with 1.
 int runKioskLoop(const KioskOptions& options, const KioskHooks& hooks, KioskReport* report);
 
 }  // namespace skin
