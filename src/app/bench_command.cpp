@@ -1,5 +1,7 @@
 #include "app/bench_command.hpp"
 
+#include "app/program_cache_option.hpp"
+
 #include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -218,6 +220,7 @@ int benchCommand(const BenchCommandOptions& options) {
 }  // namespace
 
 void addBenchOptions(CLI::App& command, BenchCommandOptions* o) {
+  addProgramCacheOption(command, ProgramCacheDefault::kOff);
   addPlatformOption(command, &o->setup.platform);
   addBoardOption(command, &o->setup.board);
   addSceneOptions(command, &o->scene_path, &o->sidecar);

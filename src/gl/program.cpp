@@ -1,9 +1,11 @@
 #include "gl/program.hpp"
 
 #include <glm/gtc/type_ptr.hpp>
+#include <optional>
 #include <regex>
 #include <sstream>
 
+#include "gl/program_binary_cache.hpp"
 #include "gl/shader_source.hpp"
 
 namespace skin {
@@ -55,15 +57,24 @@ std::string withDefines(const std::string& source, const std::vector<std::string
   return result;
 }
 
-ShaderName compile(GLenum type, const EmbeddedShader& shader,
-                   const std::vector<std::string>& defines) {
+// The text glShaderSource gets, and the offset of its line numbers from the file's.
+struct FinalSource {
+  std::string text;
   int line_offset = 0;
-  const std::string text = withDefines(shader.source, defines, &line_offset);
+};
+
+FinalSource finalSource(const EmbeddedShader& shader, const std::vector<std::string>& defines) {
+  FinalSource source;
+  source.text = withDefines(shader.source, defines, &source.line_offset);
+  return source;
+}
+
+ShaderName compile(GLenum type, const EmbeddedShader& shader, const FinalSource& source) {
   ShaderName name(glCreateShader(type));
   if (!name)
     throw GlError(std::string(shader.path) +
                   ": glCreateShader failed: " + glErrorName(glGetError()));
-  const char* sources[] = {text.c_str()};
+  const char* sources[] = {source.text.c_str()};
   glShaderSource(name.get(), 1, sources, nullptr);
   glCompileShader(name.get());
   GLint ok = GL_FALSE;
@@ -74,9 +85,14 @@ ShaderName compile(GLenum type, const EmbeddedShader& shader,
     std::string log(static_cast<std::size_t>(std::max(length, 1)), '\0');
     glGetShaderInfoLog(name.get(), length, nullptr, log.data());
     throw GlError("shader compile failed: " +
-                  annotateShaderLog(log.c_str(), shader.path, line_offset));
+                  annotateShaderLog(log.c_str(), shader.path, source.line_offset));
   }
   return name;
+}
+
+ProgramBinaryKey keyOf(const std::string& label, const FinalSource& vertex,
+                       const FinalSource& fragment) {
+  return programBinaryKey(label, currentDriverIdentity(), {vertex.text, fragment.text});
 }
 
 }  // namespace
@@ -86,12 +102,36 @@ Program::Program(const std::string& vertex, const std::string& fragment,
     : label_(vertex + "+" + fragment) {
   const EmbeddedShader& vs_source = findShader(vertex);
   const EmbeddedShader& fs_source = findShader(fragment);
-  ShaderName vs = compile(GL_VERTEX_SHADER, vs_source, defines);
-  ShaderName fs = compile(GL_FRAGMENT_SHADER, fs_source, defines);
+  const FinalSource vs_text = finalSource(vs_source, defines);
+  const FinalSource fs_text = finalSource(fs_source, defines);
+
+  std::optional<ProgramBinaryKey> cache_key;
+  if (ProgramBinaryCache::enabled()) {
+    const std::vector<GLenum> formats = ProgramBinaryCache::supportedFormats();
+    if (formats.empty()) {
+      ProgramBinaryCache::noteUnsupported();
+    } else {
+      cache_key = keyOf(label_, vs_text, fs_text);
+      ProgramName cached(glCreateProgram());
+      if (cached && ProgramBinaryCache::load(cached.get(), *cache_key, formats)) {
+        program_ = std::move(cached);
+        loaded_from_binary_cache_ = true;
+        return;
+      }
+      // A refused binary leaves `cached` unlinked; a fresh object keeps the source path below
+      // exactly as it is without a cache.
+    }
+  }
+
+  ShaderName vs = compile(GL_VERTEX_SHADER, vs_source, vs_text);
+  ShaderName fs = compile(GL_FRAGMENT_SHADER, fs_source, fs_text);
   program_ = ProgramName(glCreateProgram());
   if (!program_) throw GlError(label_ + ": glCreateProgram failed: " + glErrorName(glGetError()));
   glAttachShader(program_.get(), vs.get());
   glAttachShader(program_.get(), fs.get());
+  // Without the hint a driver may drop what glGetProgramBinary needs once the program links.
+  if (cache_key && glad_glProgramParameteri)
+    glProgramParameteri(program_.get(), GL_PROGRAM_BINARY_RETRIEVABLE_HINT, GL_TRUE);
   glLinkProgram(program_.get());
   GLint ok = GL_FALSE;
   glGetProgramiv(program_.get(), GL_LINK_STATUS, &ok);
@@ -104,6 +144,13 @@ Program::Program(const std::string& vertex, const std::string& fragment,
     glGetProgramInfoLog(program_.get(), length, nullptr, log.data());
     throw GlError("shaders_es/" + label_ + ": link failed: " + std::string(log.c_str()));
   }
+  if (cache_key) ProgramBinaryCache::store(program_.get(), *cache_key);
+}
+
+ProgramBinaryKey Program::binaryKey(const std::string& vertex, const std::string& fragment,
+                                    const std::vector<std::string>& defines) {
+  return keyOf(vertex + "+" + fragment, finalSource(findShader(vertex), defines),
+               finalSource(findShader(fragment), defines));
 }
 
 GLint Program::uniform(const char* name) const {

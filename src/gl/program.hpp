@@ -11,12 +11,22 @@
 
 namespace skin {
 
+struct ProgramBinaryKey;  // gl/program_binary_cache.hpp
+
 class Program {
  public:
   // Compiles shaders_es/<vertex> and shaders_es/<fragment>; `defines` become `#define` lines
   // after the #version line. Throws GlError with "shaders_es/<file>:<line>: <message>".
+  // With a ProgramBinaryCache configured it first tries the cached binary for these sources and
+  // this driver, and stores the binary after a compile (see program_binary_cache.hpp).
   Program(const std::string& vertex, const std::string& fragment,
           const std::vector<std::string>& defines = {});
+
+  // The cache key the constructor uses for these files and defines on the current context.
+  static ProgramBinaryKey binaryKey(const std::string& vertex, const std::string& fragment,
+                                    const std::vector<std::string>& defines = {});
+  // True when the constructor linked this program from the binary cache, not from source.
+  bool loadedFromBinaryCache() const { return loaded_from_binary_cache_; }
 
   void use() const { glUseProgram(program_.get()); }
   GLuint name() const { return program_.get(); }
@@ -40,6 +50,7 @@ class Program {
  private:
   ProgramName program_;
   std::string label_;
+  bool loaded_from_binary_cache_ = false;
   mutable std::unordered_map<std::string, GLint> uniforms_;
 };
 
