@@ -6,10 +6,21 @@
 // technique, the baseline a user would pick instead; eyes, teeth, hair) get direct Lambert
 // with the shadow map instead, plus the sky/ground ambient (which the light map already holds
 // for skin draws). Hair is alpha-blended over the rest.
+// With u_per_pixel (the view-sized pipeline, issue 14) a skin draw computes stage 0 of d'Eon's
+// sum itself, where the normal map and the shadow map are sharp, plus the stages folded into it
+// (narrower than a screen pixel: the same irradiance with the shadow filtered wider), and reads
+// only the blurred stages from texture space, each from its own level.
 precision highp float;
 precision highp sampler2DShadow;
 
 #include "lighting.glsl"
+
+#ifndef MAX_TEXTURE_STAGES
+#error MAX_TEXTURE_STAGES must come from C++ (kMaxTextureStages in passes/final_pass.hpp)
+#endif
+#ifndef FOLDED_SHADOW_TAPS
+#error FOLDED_SHADOW_TAPS must come from C++ (kFoldedShadowTaps in passes/final_pass.hpp)
+#endif
 
 const float kPi = 3.14159265358979;
 
@@ -25,6 +36,22 @@ uniform mediump sampler2D u_specular_map;
 uniform bool u_use_light_map;
 uniform highp sampler2D u_light_map;
 uniform float u_light_map_decode;  // 1 / the irradiance pass's encode scale
+uniform vec2 u_light_map_uv_scale; // light-map uv -> u_light_map's coordinates (a viewport of it)
+// Stage 0 per pixel (FinalInputs::per_pixel): weights per channel, with the texture stages'
+// summing to 1.
+uniform bool u_per_pixel;
+uniform vec3 u_sharp_weight;
+uniform vec3 u_folded_weight;
+uniform bool u_folded_filter;  // the folded term's shadow differs from the sharp one's
+// The folded shadow filter's taps, shadow-map uv offsets: equal weights, their second moment
+// sigma^2 in every direction (foldedShadowTapOffsets()), each tap the hardware 2x2 PCF.
+uniform vec2 u_folded_tap_offsets[FOLDED_SHADOW_TAPS];
+uniform int u_texture_stage_count;
+uniform highp sampler2D u_texture_stage[MAX_TEXTURE_STAGES];  // rgb * encode, a = coverage
+uniform vec2 u_texture_stage_uv_scale[MAX_TEXTURE_STAGES];
+uniform vec3 u_texture_stage_weight[MAX_TEXTURE_STAGES];
+// The shadow caster's specular: the per-pixel shadow instead of the light map's luminance.
+uniform bool u_specular_shadow_per_pixel;
 uniform float u_exposure;
 uniform bool u_preintegrated;      // skin with technique preintegrated
 uniform mediump sampler2D u_preintegrated_lut;  // u = N.L * 0.5 + 0.5, v = curvature
@@ -82,6 +109,54 @@ vec3 srgbEncode(vec3 c) {
   return mix(low, high, step(vec3(0.0031308), c));
 }
 
+// Blurred stage i, coverage-normalised (bilinear filtering at chart borders mixes in gutter
+// texels, whose coverage is 0), times its weight. GLSL ES 3.00 indexes sampler arrays only with
+// constant expressions, hence a macro per stage rather than a loop; stages past the count are
+// never sampled (their units may hold nothing).
+#define ADD_TEXTURE_STAGE(i, sum)                                                         \
+  if (i < u_texture_stage_count) {                                                        \
+    vec4 stage = texture(u_texture_stage[i], v_light_map_uv * u_texture_stage_uv_scale[i]); \
+    sum += u_texture_stage_weight[i] * (stage.rgb / max(stage.a, 1e-4));                  \
+  }
+
+vec3 blurredStages() {
+  vec3 sum = vec3(0.0);
+#if MAX_TEXTURE_STAGES > 6
+#error final.frag reads at most 6 texture stages: add ADD_TEXTURE_STAGE lines
+#endif
+#if MAX_TEXTURE_STAGES > 0
+  ADD_TEXTURE_STAGE(0, sum)
+#endif
+#if MAX_TEXTURE_STAGES > 1
+  ADD_TEXTURE_STAGE(1, sum)
+#endif
+#if MAX_TEXTURE_STAGES > 2
+  ADD_TEXTURE_STAGE(2, sum)
+#endif
+#if MAX_TEXTURE_STAGES > 3
+  ADD_TEXTURE_STAGE(3, sum)
+#endif
+#if MAX_TEXTURE_STAGES > 4
+  ADD_TEXTURE_STAGE(4, sum)
+#endif
+#if MAX_TEXTURE_STAGES > 5
+  ADD_TEXTURE_STAGE(5, sum)
+#endif
+  return sum * u_light_map_decode;
+}
+
+// The shadow caster's transmittance filtered by a Gaussian wider than the hardware PCF: the
+// mean over the folded taps, each a PCF lookup (with the hair's opacity) at an offset.
+vec3 foldedShadowTransmittance(vec4 shadow_coord) {
+  vec3 sum = vec3(0.0);
+  for (int i = 0; i < FOLDED_SHADOW_TAPS; ++i) {
+    vec4 coord = shadow_coord;
+    coord.xy += u_folded_tap_offsets[i] * shadow_coord.w;
+    sum += shadowTransmittance(coord);
+  }
+  return sum * (1.0 / float(FOLDED_SHADOW_TAPS));
+}
+
 void main() {
   vec3 n = shadingNormal(v_normal, v_tangent, v_uv0, !gl_FrontFacing);
   vec3 v = normalize(u_camera_position_head - v_position_head);
@@ -98,11 +173,35 @@ void main() {
   // draws (the irradiance pass added it before the blur), added directly otherwise.
   vec3 ambient = ambientIrradiance(n) * ambientOcclusion(v_uv0);
   if (u_use_light_map) {
-    vec4 stored = texture(u_light_map, v_light_map_uv);
-    // Normalise by coverage: at chart borders bilinear filtering mixes in gutter texels.
-    irradiance = stored.rgb / max(stored.a, 1e-4) * u_light_map_decode;
-    // The shadow caster's share of the blurred irradiance, over its unshadowed irradiance.
-    if (u_shadow_light >= 0) {
+    vec3 sharp_visibility = vec3(1.0);
+    if (u_shadow_light >= 0 && (u_per_pixel || u_specular_shadow_per_pixel)) {
+      sharp_visibility = shadowTransmittance(v_shadow_coord);
+    }
+    if (u_per_pixel) {
+      // Stage 0 as irradiance.frag would store it here (the folded term: the same, its shadow
+      // filtered wider), plus the blurred stages.
+      vec3 shadow_caster;
+      vec3 unshadowed;
+      directIrradianceSplit(n, shadow_caster, unshadowed);
+      unshadowed += ambient;
+      vec3 folded_visibility = sharp_visibility;
+      if (u_folded_filter && u_shadow_light >= 0) {
+        folded_visibility = foldedShadowTransmittance(v_shadow_coord);
+      }
+      irradiance = (u_sharp_weight + u_folded_weight) * unshadowed +
+                   shadow_caster * (u_sharp_weight * sharp_visibility +
+                                    u_folded_weight * folded_visibility) +
+                   blurredStages();
+    } else {
+      vec4 stored = texture(u_light_map, v_light_map_uv * u_light_map_uv_scale);
+      // Normalise by coverage: at chart borders bilinear filtering mixes in gutter texels.
+      irradiance = stored.rgb / max(stored.a, 1e-4) * u_light_map_decode;
+    }
+    if (u_shadow_light >= 0 && u_specular_shadow_per_pixel) {
+      key_visibility = sharp_visibility;
+    } else if (u_shadow_light >= 0) {
+      // The shadow caster's share of the diffuse irradiance (blurred, for the light map), over
+      // its unshadowed irradiance.
       float unshadowed_key = 0.0;
       // The ambient is in the light map too, never shadowed: it is not the key's share.
       float unshadowed_others = luminance(ambient);

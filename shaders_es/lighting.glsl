@@ -72,3 +72,21 @@ float ambientOcclusion(vec2 uv) {
 }
 
 float luminance(vec3 c) { return dot(c, vec3(0.2126, 0.7152, 0.0722)); }
+
+// The lights' unshadowed irradiance on unit normal `n`, split into the shadow caster's share
+// (zero when there is none) and the other lights' (the final pass's per-pixel stage 0 shadows
+// only the first, with a filter of its own; the sum, the caster's share times its
+// shadowTransmittance, is what irradiance.frag stores without the ambient).
+void directIrradianceSplit(vec3 n, out vec3 shadow_caster, out vec3 others) {
+  shadow_caster = vec3(0.0);
+  others = vec3(0.0);
+  for (int i = 0; i < MAX_LIGHTS; ++i) {
+    if (i >= u_light_count) break;
+    vec3 e = u_light_radiance[i] * max(dot(n, u_light_direction[i]), 0.0);
+    if (i == u_shadow_light) {
+      shadow_caster += e;
+    } else {
+      others += e;
+    }
+  }
+}

@@ -18,3 +18,6 @@ skin_add_test(test_final_pass GL SOURCES test_final_pass.cpp LIBS skin_render)
 skin_add_test(test_copy_pass GL SOURCES test_copy_pass.cpp LIBS skin_render)
 # The sky/ground ambient through the irradiance and final passes and the renderer (GL).
 skin_add_test(test_ambient_light GL SOURCES test_ambient_light.cpp LIBS skin_render)
+# Issue 14: stage 0 (and the folded stages) per pixel, the blurred stages from their levels, and
+# the shadow caster's specular shadowed per pixel or by the diffuse's luminance (GL).
+skin_add_test(test_final_per_pixel GL SOURCES test_final_per_pixel.cpp LIBS skin_render)

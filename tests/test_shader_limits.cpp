@@ -11,6 +11,7 @@
 #include "gl/program.hpp"
 #include "gl/shader_source.hpp"
 #include "gl_test_env.hpp"
+#include "passes/final_pass.hpp"
 #include "passes/pass_inputs.hpp"
 #include "passes/poisson_blur_pass.hpp"
 
@@ -76,7 +77,12 @@ TEST_F(ShaderLimitsGlTest, ProgramsWithoutTheLimitDefinesDoNotCompile) {
   EXPECT_NE(blur.find("MAX_TAPS"), std::string::npos) << blur;
   // With them, they do.
   EXPECT_EQ(compileError("texture_space.vert", "irradiance.frag", {maxLightsDefine()}), "");
-  EXPECT_EQ(compileError("final.vert", "final.frag", {maxLightsDefine()}), "");
+  // The final pass also sizes its stage samplers and folded-shadow taps from C++.
+  const std::string final_lights_only =
+      compileError("final.vert", "final.frag", {maxLightsDefine()});
+  EXPECT_NE(final_lights_only.find("MAX_TEXTURE_STAGES"), std::string::npos) << final_lights_only;
+  EXPECT_NE(final_lights_only.find("FOLDED_SHADOW_TAPS"), std::string::npos) << final_lights_only;
+  EXPECT_EQ(compileError("final.vert", "final.frag", FinalPass::programDefines()), "");
   EXPECT_EQ(
       compileError("fullscreen.vert", "poisson_blur.frag", {PoissonBlurPass::maxTapsDefine()}), "");
 }
@@ -101,7 +107,7 @@ TEST_F(ShaderLimitsGlTest, LinkedArraysHaveTheCppSizes) {
                            lightMapStoreDefines(true, {maxLightsDefine()}));
   EXPECT_EQ(activeArraySize(irradiance, "u_light_direction"), kMaxLights);
   EXPECT_EQ(activeArraySize(irradiance, "u_light_radiance"), kMaxLights);
-  const Program final_pass("final.vert", "final.frag", {maxLightsDefine()});
+  const Program final_pass("final.vert", "final.frag", FinalPass::programDefines());
   EXPECT_EQ(activeArraySize(final_pass, "u_light_direction"), kMaxLights);
   const Program blur("fullscreen.vert", "poisson_blur.frag",
                      lightMapStoreDefines(false, {PoissonBlurPass::maxTapsDefine()}));

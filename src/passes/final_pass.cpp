@@ -1,11 +1,76 @@
 #include "passes/final_pass.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <string>
+
 #include "base/tone_map.hpp"
 #include "passes/pass_support.hpp"
 
 namespace skin {
 
-FinalPass::FinalPass() : program_("final.vert", "final.frag", {maxLightsDefine()}) {}
+namespace {
+
+// The texture stages' units: after unit::'s, up to 15 (GLES 3.0 guarantees 16 fragment units,
+// which is what the boards' GPUs have), then two units of samplers only the texture-space
+// passes have (they bind their own textures every run), so 6 stages fit in 16 units.
+constexpr int kTextureStageUnits[kMaxTextureStages] = {
+    12, 13, 14, 15, unit::kKernelSize, unit::kStretch};
+constexpr int kFragmentUnitsNeeded = 16;
+
+std::vector<std::string> finalDefines() {
+  return {maxLightsDefine(), "MAX_TEXTURE_STAGES " + std::to_string(kMaxTextureStages),
+          "FOLDED_SHADOW_TAPS " + std::to_string(kFoldedShadowTaps)};
+}
+
+void requireFragmentUnits() {
+  GLint units = 0;
+  glGetIntegerv(GL_MAX_TEXTURE_IMAGE_UNITS, &units);
+  if (units < kFragmentUnitsNeeded) {
+    throw GlError("final pass: needs " + std::to_string(kFragmentUnitsNeeded) +
+                  " fragment texture units, GL_MAX_TEXTURE_IMAGE_UNITS is " +
+                  std::to_string(units));
+  }
+}
+
+bool anyPositive(const glm::vec3& v) {
+  return v.x > 0.0f || v.y > 0.0f || v.z > 0.0f;
+}
+
+}  // namespace
+
+std::array<glm::vec2, kFoldedShadowTaps> foldedShadowTapOffsets() {
+  constexpr int kRings = kFoldedShadowTaps / 4;
+  constexpr double kPi = 3.14159265358979323846;
+  const double ring_turn_rad[kRings] = {0.0, 52.5 * kPi / 180.0, 15.0 * kPi / 180.0};
+  double radius[kRings];
+  double mean_square = 0.0;
+  for (int ring = 0; ring < kRings; ++ring) {
+    // Rayleigh quantile: the radius inside which a 2D unit Gaussian holds (ring + 1/2)/kRings.
+    radius[ring] = std::sqrt(-2.0 * std::log(1.0 - (ring + 0.5) / kRings));
+    mean_square += radius[ring] * radius[ring] / kRings;
+  }
+  // Scale to mean r^2 = 2: each axis then has variance exactly 1.
+  const double scale = std::sqrt(2.0 / mean_square);
+  std::array<glm::vec2, kFoldedShadowTaps> offsets;
+  for (int ring = 0; ring < kRings; ++ring) {
+    for (int quarter = 0; quarter < 4; ++quarter) {
+      const double angle = ring_turn_rad[ring] + quarter * kPi / 2.0;
+      offsets[ring * 4 + quarter] =
+          glm::vec2(static_cast<float>(scale * radius[ring] * std::cos(angle)),
+                    static_cast<float>(scale * radius[ring] * std::sin(angle)));
+    }
+  }
+  return offsets;
+}
+
+std::vector<std::string> FinalPass::programDefines() {
+  return finalDefines();
+}
+
+FinalPass::FinalPass() : program_("final.vert", "final.frag", finalDefines()) {
+  requireFragmentUnits();
+}
 
 void FinalPass::run(const RenderTarget& target, const std::vector<MeshDraw>& objects,
                     const Lighting& lighting, const FinalInputs& inputs) const {
@@ -34,7 +99,9 @@ void FinalPass::run(const RenderTarget& target, const std::vector<MeshDraw>& obj
   program_.set("u_linear_output", inputs.linear_output ? 1 : 0);
   program_.set("u_light_map", unit::kLightMap);
   program_.set("u_light_map_decode", inputs.light_map_decode);
+  program_.set("u_light_map_uv_scale", inputs.light_map_uv_scale);
   if (inputs.light_map) inputs.light_map->bind(unit::kLightMap);
+  setPerPixelUniforms(lighting, inputs);
   program_.set("u_preintegrated_lut", unit::kPreintegratedLut);
   program_.set("u_lut_curvature_range", inputs.lut_curvature_range_per_mm);
   if (inputs.preintegrated_lut) inputs.preintegrated_lut->bind(unit::kPreintegratedLut);
@@ -43,8 +110,8 @@ void FinalPass::run(const RenderTarget& target, const std::vector<MeshDraw>& obj
   program_.set("u_specular_map", unit::kSpecularMap);
   program_.set("u_alpha_blend", 0);
   for (const MeshDraw& d : objects) {
-    if (d.use_light_map && !inputs.light_map) {
-      throw GlError("final pass: a skin draw needs a light map and none was given");
+    if (d.use_light_map && !inputs.light_map && !inputs.per_pixel) {
+      throw GlError("final pass: a skin draw needs a light map or per-pixel stages, none given");
     }
     if (d.role != MeshRole::kHair) draw(d);
   }
@@ -62,6 +129,55 @@ void FinalPass::run(const RenderTarget& target, const std::vector<MeshDraw>& obj
   glDisable(GL_BLEND);
   glDisable(GL_CULL_FACE);
   checkGl("final pass");
+}
+
+void FinalPass::setPerPixelUniforms(const Lighting& lighting, const FinalInputs& inputs) const {
+  program_.set("u_specular_shadow_per_pixel", inputs.specular_shadow_per_pixel ? 1 : 0);
+  for (int i = 0; i < kMaxTextureStages; ++i) {
+    const std::string name = "u_texture_stage[" + std::to_string(i) + "]";
+    program_.set(name.c_str(), kTextureStageUnits[i]);
+  }
+  program_.set("u_per_pixel", inputs.per_pixel ? 1 : 0);
+  if (!inputs.per_pixel) {
+    program_.set("u_texture_stage_count", 0);
+    program_.set("u_folded_filter", 0);
+    return;
+  }
+  const PerPixelDiffuse& per_pixel = *inputs.per_pixel;
+  const auto& stages = per_pixel.texture_stages;
+  if (stages.size() > static_cast<std::size_t>(kMaxTextureStages)) {
+    throw GlError(
+        "final pass: " + std::to_string(stages.size()) +
+        " texture stages, at most kMaxTextureStages = " + std::to_string(kMaxTextureStages));
+  }
+  std::vector<glm::vec2> uv_scales(kMaxTextureStages, glm::vec2(1.0f));
+  std::vector<glm::vec3> weights(kMaxTextureStages, glm::vec3(0.0f));
+  for (std::size_t i = 0; i < stages.size(); ++i) {
+    if (!stages[i].texture) {
+      throw GlError("final pass: texture stage " + std::to_string(i) + " has no texture");
+    }
+    stages[i].texture->bind(kTextureStageUnits[i]);
+    uv_scales[i] = stages[i].uv_scale;
+    weights[i] = stages[i].weight;
+  }
+  program_.set("u_texture_stage_count", static_cast<int>(stages.size()));
+  program_.setArray("u_texture_stage_uv_scale", uv_scales);
+  program_.setArray("u_texture_stage_weight", weights);
+  program_.set("u_sharp_weight", per_pixel.sharp_weight);
+  program_.set("u_folded_weight", per_pixel.folded_weight);
+  // The folded term's wider shadow only where it is weighed in and differs from the sharp one.
+  const bool folded_filter = lighting.shadow_map && anyPositive(per_pixel.folded_weight) &&
+                             per_pixel.folded_shadow_sigma_texels > 0.0f;
+  program_.set("u_folded_filter", folded_filter ? 1 : 0);
+  if (folded_filter) {
+    const float texel_uv_per_sigma =
+        per_pixel.folded_shadow_sigma_texels / static_cast<float>(lighting.shadow_map->size());
+    std::vector<glm::vec2> offsets_uv;
+    for (const glm::vec2& offset : foldedShadowTapOffsets()) {
+      offsets_uv.push_back(offset * texel_uv_per_sigma);
+    }
+    program_.setArray("u_folded_tap_offsets", offsets_uv);
+  }
 }
 
 void FinalPass::draw(const MeshDraw& d) const {

@@ -2,6 +2,7 @@
 // a specular lobe per light (or, for the plain technique, direct Lambert).
 #pragma once
 
+#include <array>
 #include <optional>
 #include <vector>
 
@@ -13,6 +14,21 @@ namespace skin {
 // The most texture-space stages the final pass reads (MAX_TEXTURE_STAGES in final.frag, defined
 // from this constant by the pass).
 inline constexpr int kMaxTextureStages = 6;
+
+// The folded term's shadow filter (FOLDED_SHADOW_TAPS in final.frag): this many hardware 2x2
+// PCF lookups of equal weight around the point.
+inline constexpr int kFoldedShadowTaps = 12;
+// Their offsets for sigma = 1 shadow texel (the pass scales them by folded_shadow_sigma_texels):
+// three rings of four taps 90 degrees apart, so the mean is 0 and the second moment along
+// every direction is exactly 1 (a ring of four at radius r adds r^2/2 in every direction), at
+// radii that are the Rayleigh distribution's quantiles (k + 1/2)/3 scaled to mean r^2 = 2. The
+// filtered shadow's variance is then sigma^2 + the PCF's own (1/12 texel^2 across an edge on a
+// texel boundary: bilinear comparison is a 1-texel ramp). The rings are turned 0, 52.5 and 15
+// degrees: the staircase a straight edge then shows stays within 0.03 / 0.05 / 0.075 of the
+// step through that Gaussian at sigma = 1 / 2 / 4 texels when the edge runs along a texel axis
+// or diagonal, and within 0.03 / 0.06 / 0.10 / 0.12 at sigma = 0.5 / 1 / 2 / 4 in the worst
+// direction (no turn of the rings does better than 0.09 at sigma = 2: twelve taps' limit).
+std::array<glm::vec2, kFoldedShadowTaps> foldedShadowTapOffsets();
 
 // One blurred stage of d'Eon's sum as the final pass reads it: from its own level (a texture
 // allocated at the preset's largest size for that level, used over a viewport of it).
@@ -65,6 +81,9 @@ struct FinalInputs {
 
 class FinalPass {
  public:
+  // The defines final.frag cannot compile without: MAX_LIGHTS, MAX_TEXTURE_STAGES and
+  // FOLDED_SHADOW_TAPS, from the C++ constants, so shader and code cannot drift.
+  static std::vector<std::string> programDefines();
   FinalPass();
   // Clears `target` (colour + depth) and draws every object: opaque ones first, then hair,
   // alpha-blended without depth writes.
@@ -72,6 +91,7 @@ class FinalPass {
            const Lighting& lighting, const FinalInputs& inputs) const;
 
  private:
+  void setPerPixelUniforms(const Lighting& lighting, const FinalInputs& inputs) const;
   void draw(const MeshDraw& draw) const;
   Program program_;
   mutable bool preintegrated_ = false;  // set per run()
