@@ -27,8 +27,19 @@ uniform int u_tap_count;
 uniform vec2 u_taps[MAX_TAPS];          // unit-disc offsets, tap 0 is the centre
 uniform vec3 u_tap_weights[MAX_TAPS];   // per-channel weights (RGB scatter differently)
 uniform float u_radius_mm;
-uniform vec2 u_texel_size;              // 1 / light-map size
-uniform vec2 u_radius_mm_texel_size;    // u_radius_mm * u_texel_size: one uniform, no overflow
+// Levels: the source and the target are each used over (0,0)..(size, size) of a possibly larger
+// allocation, and the source may be finer than the target. "Used uv" runs 0..1 over the used
+// square; the source's texture coordinates are used uv * u_source_scale.
+uniform bool u_same_size;              // source and target texels coincide: texelFetch
+uniform int u_target_size;             // texels in use, per side
+uniform vec2 u_frag_to_used_uv;        // 1 / u_target_size
+uniform vec2 u_frag_to_source_uv;      // u_source_scale / u_target_size
+uniform vec2 u_source_uv_min;          // the used area's outermost texel centres: taps are
+uniform vec2 u_source_uv_max;          // clamped there, never reading a stale outside
+uniform float u_stretch_size;          // texels of the stretch map's raster, per side
+// u_radius_mm * u_source_scale / u_stretch_size: mm per stretch texel -> source coordinates
+// in one uniform, no overflow.
+uniform vec2 u_radius_mm_texel_size;
 
 uniform bool u_dilate;
 uniform int u_dilate_texels;
@@ -44,17 +55,25 @@ layout(location = 1) out vec4 o_sum;
 
 #include "fp16_store.glsl"
 
+// The source at target texel `texel` (clamped to the used area): the texel itself when the
+// levels coincide, else a bilinear lookup at the target texel's centre.
+vec4 sourceAt(ivec2 texel) {
+  ivec2 clamped = clamp(texel, ivec2(0), ivec2(u_target_size - 1));
+  if (u_same_size) return texelFetch(u_source, clamped, 0);
+  vec2 uv = (vec2(clamped) + 0.5) * u_frag_to_source_uv;
+  return texture(u_source, clamp(uv, u_source_uv_min, u_source_uv_max));
+}
+
 vec4 dilated(ivec2 texel) {
-  ivec2 size = textureSize(u_source, 0);
   for (int r = 1; r <= 16; ++r) {
     if (r > u_dilate_texels) break;
     vec4 sum = vec4(0.0);
     for (int dy = -1; dy <= 1; ++dy) {
       for (int dx = -1; dx <= 1; ++dx) {
         if (dx == 0 && dy == 0) continue;
-        ivec2 p = clamp(texel + ivec2(dx, dy) * r, ivec2(0), size - 1);
-        vec4 s = texelFetch(u_source, p, 0);
-        if (s.a > 0.5) sum += vec4(s.rgb, 1.0);
+        vec4 s = sourceAt(texel + ivec2(dx, dy) * r);
+        // Coverage divided out: a coarse level's border texel is part chart, part gutter.
+        if (s.a > 0.5) sum += vec4(s.rgb / s.a, 1.0);
       }
     }
     if (sum.a > 0.0) return vec4(sum.rgb / sum.a, 1.0);
@@ -74,9 +93,11 @@ vec4 blurred(ivec2 texel, vec4 centre, vec4 stretch) {
     // serves bilinear lookups at seams, so it keeps its value.
     return centre;
   }
-  vec2 uv = gl_FragCoord.xy * u_texel_size;
-  float multiplier = u_use_kernel_map ? texture(u_kernel_size, uv).r * (255.0 / 128.0)
-                                      : u_constant_multiplier;
+  vec2 uv = gl_FragCoord.xy * u_frag_to_source_uv;
+  float multiplier = u_use_kernel_map
+                         ? texture(u_kernel_size, gl_FragCoord.xy * u_frag_to_used_uv).r *
+                               (255.0 / 128.0)
+                         : u_constant_multiplier;
   vec2 mm_per_texel = exp2(stretch.rg * 20.0 - 10.0);
   vec2 uv_per_unit = u_radius_mm_texel_size * (multiplier / mm_per_texel);
 
@@ -84,7 +105,8 @@ vec4 blurred(ivec2 texel, vec4 centre, vec4 stretch) {
   vec3 weight = vec3(0.0);
   for (int i = 0; i < MAX_TAPS; ++i) {
     if (i >= u_tap_count) break;
-    vec4 s = texture(u_source, uv + u_taps[i] * uv_per_unit);
+    vec4 s = texture(u_source, clamp(uv + u_taps[i] * uv_per_unit, u_source_uv_min,
+                                     u_source_uv_max));
     sum += u_tap_weights[i] * s.rgb;
     weight += u_tap_weights[i] * s.a;
   }
@@ -93,8 +115,10 @@ vec4 blurred(ivec2 texel, vec4 centre, vec4 stretch) {
 
 void main() {
   ivec2 texel = ivec2(gl_FragCoord.xy);
-  vec4 centre = texelFetch(u_source, texel, 0);
-  vec4 stretch = texelFetch(u_stretch, texel, 0);
+  vec4 centre = sourceAt(texel);
+  // The stretch map's texel under this texel's centre (nearest: its gutters are not skin).
+  vec4 stretch = texelFetch(
+      u_stretch, ivec2(gl_FragCoord.xy * u_frag_to_used_uv * u_stretch_size), 0);
   vec4 stage = blurred(texel, centre, stretch);
   o_light = storable(stage);
   if (!u_write_sum) {

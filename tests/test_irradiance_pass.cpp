@@ -95,5 +95,36 @@ TEST_F(IrradiancePassTest, Rgba8StoresScaledIrradianceWithHeadroom) {
   EXPECT_NEAR(t[0], 0.5f, 1.0f / 255.0f);
 }
 
+TEST_F(IrradiancePassTest, AtAViewportItShadesTheSameTexelsAndLeavesTheRestAlone) {
+  // The view-sized base: (0,0)..(kSize, kSize) of a larger allocation holding an older
+  // frame's values. uv 0..1 lands on the viewport, exactly as on a target of that size.
+  const auto expected = run({{1, 0, 2}}, {glm::vec3(1.0f, 0.5f, 0.25f)}, formats::kRgba16f, 1.0f);
+  constexpr int kAlloc = 96;
+  const Mesh quad = test::makeQuad(0.2f, 0.0f, 0.25f, 0.75f);
+  MeshBuffer buffer = uploadMesh(quad);
+  RenderTarget light_map(kAlloc, kAlloc, formats::kRgba16f, DepthAttachment::kNone, "big map");
+  light_map.uploadRgbaFloat(std::vector<float>(kAlloc * kAlloc * 4, 7.0f));
+  MeshDraw draw;
+  draw.mesh = &buffer;
+  Lighting lighting;
+  lighting.count = 1;
+  lighting.direction[0] = glm::normalize(glm::vec3(1, 0, 2));
+  lighting.radiance[0] = glm::vec3(1.0f, 0.5f, 0.25f);
+  pass_->run(light_map, kSize, {draw}, lighting, 1.0f);
+  const auto got = light_map.readRgbaFloat();
+  for (int y = 0; y < kAlloc; ++y) {
+    for (int x = 0; x < kAlloc; ++x) {
+      const float* g = test::texel(got, kAlloc, x, y);
+      if (x >= kSize || y >= kSize) {
+        for (int c = 0; c < 4; ++c) ASSERT_EQ(g[c], 7.0f) << "touched outside the viewport";
+        continue;
+      }
+      const float* e = test::texel(expected, kSize, x, y);
+      for (int c = 0; c < 4; ++c) ASSERT_EQ(g[c], e[c]) << x << "," << y << " channel " << c;
+    }
+  }
+  EXPECT_THROW(pass_->run(light_map, kAlloc + 32, {draw}, lighting, 1.0f), GlError);
+}
+
 }  // namespace
 }  // namespace skin

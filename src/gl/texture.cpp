@@ -41,6 +41,18 @@ void requireComplete(const std::string& label) {
   }
 }
 
+// A viewport larger than the allocation would draw outside it silently (GL clips to the
+// attachment); that is always a caller's sizing error.
+void requireViewportFits(int viewport_width, int viewport_height, int width, int height,
+                         const std::string& label) {
+  if (viewport_width <= 0 || viewport_height <= 0 || viewport_width > width ||
+      viewport_height > height) {
+    throw GlError(label + ": viewport " + std::to_string(viewport_width) + "x" +
+                  std::to_string(viewport_height) + " does not fit its " + std::to_string(width) +
+                  "x" + std::to_string(height) + " allocation");
+  }
+}
+
 }  // namespace
 
 RenderTarget::RenderTarget(int width, int height, const TextureFormat& format,
@@ -97,6 +109,12 @@ void MrtFramebuffer::bindForDrawing() const {
   glViewport(0, 0, width_, height_);
 }
 
+void MrtFramebuffer::bindForDrawing(int viewport_width, int viewport_height) const {
+  requireViewportFits(viewport_width, viewport_height, width_, height_, "MRT framebuffer");
+  glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_.get());
+  glViewport(0, 0, viewport_width, viewport_height);
+}
+
 DepthBuffer::DepthBuffer(int width, int height, const std::string& label)
     : renderbuffer_(genRenderbuffer()), width_(width), height_(height) {
   glBindRenderbuffer(GL_RENDERBUFFER, renderbuffer_.get());
@@ -114,6 +132,12 @@ void RenderTarget::attachSharedDepth(GLuint depth_renderbuffer) const {
 void RenderTarget::bindForDrawing() const {
   glBindFramebuffer(GL_FRAMEBUFFER, draw_through_ ? draw_through_ : framebuffer_.get());
   glViewport(0, 0, width(), height());
+}
+
+void RenderTarget::bindForDrawing(int viewport_width, int viewport_height) const {
+  requireViewportFits(viewport_width, viewport_height, width(), height(), label_);
+  glBindFramebuffer(GL_FRAMEBUFFER, draw_through_ ? draw_through_ : framebuffer_.get());
+  glViewport(0, 0, viewport_width, viewport_height);
 }
 
 std::size_t RenderTarget::bytes() const {

@@ -75,6 +75,10 @@ class RenderTarget {
   void drawThrough(GLuint framebuffer) { draw_through_ = framebuffer; }
 
   void bindForDrawing() const;  // framebuffer (or the drawThrough one) + viewport
+  // Draws into (0,0)..(viewport_width, viewport_height) of the target only: a light map sized
+  // by the view uses a corner of a texture allocated once at the preset's largest size. Throws
+  // when the viewport is larger than the allocation.
+  void bindForDrawing(int viewport_width, int viewport_height) const;
   GLuint framebuffer() const { return framebuffer_.get(); }
   const Texture2D& texture() const { return color_; }
   int width() const { return color_.width(); }
@@ -108,6 +112,8 @@ class MrtFramebuffer {
   MrtFramebuffer(const Texture2D& first, const Texture2D& second, GLuint shared_depth,
                  const std::string& label);
   void bindForDrawing() const;  // framebuffer + viewport
+  // (0,0)..(viewport_width, viewport_height) of the attachments only (see RenderTarget).
+  void bindForDrawing(int viewport_width, int viewport_height) const;
   int width() const { return width_; }
   int height() const { return height_; }
   explicit operator bool() const { return static_cast<bool>(framebuffer_); }

@@ -5,6 +5,8 @@
 #include <map>
 #include <mutex>
 #include <random>
+#include <stdexcept>
+#include <string>
 
 namespace skin {
 
@@ -358,14 +360,56 @@ void blurRowOnce(const std::vector<double>& in, const std::vector<double>& offse
 
 }  // namespace
 
+double bilinearReconstructionVariance(double spacing_mm) {
+  return spacing_mm * spacing_mm / 6.0;
+}
+
+double downsampleVariance(double from_mm, double to_mm) {
+  return to_mm > from_mm ? (to_mm * to_mm - from_mm * from_mm) / 12.0 : 0.0;
+}
+
+namespace {
+
+// What the levels add to stage `stage` (>= 1) on top of its passes' own variances, split in
+// what its texels hold (`in_texels`: the downsampling into its pass and the pass's taps) and
+// what the final pass's read-back adds (`read_back`). Zero without spacings.
+struct LevelVariance {
+  double in_texels = 0.0;
+  double read_back = 0.0;
+};
+LevelVariance levelVariance(const std::vector<double>& stage_spacing_mm, int stage) {
+  LevelVariance v;
+  const auto at = [&](int s) {
+    return static_cast<std::size_t>(s) < stage_spacing_mm.size()
+               ? stage_spacing_mm[static_cast<std::size_t>(s)]
+               : 0.0;
+  };
+  if (stage <= 0) return v;
+  v.in_texels =
+      downsampleVariance(at(stage - 1), at(stage)) + bilinearReconstructionVariance(at(stage));
+  v.read_back = bilinearReconstructionVariance(at(stage));
+  return v;
+}
+
+}  // namespace
+
 glm::dvec3 profileFitResidual(const std::vector<BlurPassKernel>& kernels) {
-  // Stage 0 (the input, a delta) and the cumulative variance of each stage, per channel.
+  return profileFitResidual(kernels, {});
+}
+
+glm::dvec3 profileFitResidual(const std::vector<BlurPassKernel>& kernels,
+                              const std::vector<double>& stage_spacing_mm) {
+  // Stage 0 (the input, a delta) and the cumulative variance of each stage, per channel: the
+  // passes' own, plus the reconstruction of the stage's level when it is read back.
   std::vector<glm::dvec3> variances{glm::dvec3(0.0)};
   std::vector<glm::dvec3> weights{
       glm::dvec3(kernels.empty() ? glm::vec3(1.0f) : kernels.front().source_weight)};
-  for (const auto& k : kernels) {
-    variances.push_back(variances.back() + k.variance_mm2);
-    weights.push_back(glm::dvec3(k.stage_weight));
+  glm::dvec3 in_texels(0.0);  // the stage's texels: passes, downsampling and taps so far
+  for (std::size_t k = 0; k < kernels.size(); ++k) {
+    const LevelVariance level = levelVariance(stage_spacing_mm, static_cast<int>(k) + 1);
+    in_texels += kernels[k].variance_mm2 + glm::dvec3(level.in_texels);
+    variances.push_back(in_texels + glm::dvec3(level.read_back));
+    weights.push_back(glm::dvec3(kernels[k].stage_weight));
   }
   glm::dvec3 worst(0.0);
   const int steps = 4000;
@@ -388,6 +432,11 @@ glm::dvec3 profileFitResidual(const std::vector<BlurPassKernel>& kernels) {
 }
 
 std::vector<BlurPassKernel> fitBlurKernels(int passes, int disc_taps, float radius_scale) {
+  return fitBlurKernels(passes, disc_taps, radius_scale, {});
+}
+
+std::vector<BlurPassKernel> fitBlurKernels(int passes, int disc_taps, float radius_scale,
+                                           const std::vector<double>& stage_spacing_mm) {
   std::vector<BlurPassKernel> kernels;
   if (passes <= 0) return kernels;
   const std::vector<glm::vec2> base = blurPassTaps(disc_taps);
@@ -395,7 +444,13 @@ std::vector<BlurPassKernel> fitBlurKernels(int passes, int disc_taps, float radi
   const double scale2 = static_cast<double>(radius_scale) * radius_scale;
   for (int p = 0; p < passes; ++p) {
     BlurPassKernel kernel;
-    const double target = (fit.variances[p + 1] - fit.variances[p]) * scale2;
+    const double fitted = (fit.variances[p + 1] - fit.variances[p]) * scale2;
+    // Stage p + 1 as read back = stage p as read back - its read-back + what this pass's
+    // level adds + the pass: the pass adds the fitted increment less the levels' share.
+    const LevelVariance before = levelVariance(stage_spacing_mm, p);
+    const LevelVariance after = levelVariance(stage_spacing_mm, p + 1);
+    const double levels = after.in_texels + after.read_back - before.read_back;
+    const double target = std::max(fitted - levels, 0.05 * fitted);
     const double radius_mm = 2.5 * std::sqrt(target);
     kernel.radius_mm = static_cast<float>(radius_mm);
     // Rotate each pass's pattern by the golden angle so repeated passes do not reinforce the
@@ -446,6 +501,90 @@ std::vector<glm::dvec3> blurLightMapRow(const std::vector<BlurPassKernel>& kerne
       blurRowOnce(row, offsets, weights, &next);
       row.swap(next);
       for (std::size_t i = 0; i < row.size(); ++i) sum[i][c] += k.stage_weight[c] * row[i];
+    }
+  }
+  return sum;
+}
+
+namespace {
+
+// One 2x level down, full coverage: the DownsamplePass's 2x2 mean on a row constant along v.
+std::vector<double> downsampleRow(const std::vector<double>& row) {
+  std::vector<double> half(row.size() / 2);
+  for (std::size_t i = 0; i < half.size(); ++i) half[i] = 0.5 * (row[2 * i] + row[2 * i + 1]);
+  return half;
+}
+
+// Linear interpolation of `level` (texel centres at (j + 1/2) / n) at the centres of a row
+// `scale` times finer, clamped to the level's outermost centres: the final pass's bilinear
+// lookup of a stage's level.
+std::vector<double> readBackRow(const std::vector<double>& level, int scale) {
+  const int n = static_cast<int>(level.size());
+  std::vector<double> row(level.size() * static_cast<std::size_t>(scale));
+  for (std::size_t i = 0; i < row.size(); ++i) {
+    const double x = std::clamp((static_cast<double>(i) + 0.5) / scale - 0.5, 0.0, n - 1.0);
+    const int j = std::min(static_cast<int>(std::floor(x)), n - 1);
+    const int k = std::min(j + 1, n - 1);
+    const double f = x - j;
+    row[i] =
+        (1.0 - f) * level[static_cast<std::size_t>(j)] + f * level[static_cast<std::size_t>(k)];
+  }
+  return row;
+}
+
+}  // namespace
+
+std::vector<std::vector<glm::dvec3>> blurLightMapRowStages(
+    const std::vector<BlurPassKernel>& kernels, const std::vector<double>& stage0,
+    double mm_per_texel, const std::vector<int>& pass_levels) {
+  std::vector<std::vector<glm::dvec3>> stages(kernels.size() + 1,
+                                              std::vector<glm::dvec3>(stage0.size()));
+  for (std::size_t i = 0; i < stage0.size(); ++i) stages[0][i] = glm::dvec3(stage0[i]);
+  std::vector<double> offsets, weights, next;
+  for (int c = 0; c < 3; ++c) {
+    std::vector<double> row = stage0;  // the previous stage at its own level
+    int row_level = 0;
+    for (std::size_t p = 0; p < kernels.size(); ++p) {
+      const BlurPassKernel& k = kernels[p];
+      const int level = p < pass_levels.size() ? std::max(pass_levels[p], 0) : 0;
+      if (level < row_level) {
+        throw std::invalid_argument("blurLightMapRowStages: pass " + std::to_string(p) +
+                                    " runs finer than the stage it reads");
+      }
+      const int scale = 1 << level;
+      if (stage0.size() % static_cast<std::size_t>(scale) != 0) {
+        throw std::invalid_argument("blurLightMapRowStages: a row of " +
+                                    std::to_string(stage0.size()) + " texels has no level " +
+                                    std::to_string(level));
+      }
+      for (; row_level < level; ++row_level) row = downsampleRow(row);
+      const double level_mm_per_texel = mm_per_texel * scale;
+      offsets.clear();
+      weights.clear();
+      double total = 0.0;
+      for (const auto& w : k.weights) total += w[c];
+      for (std::size_t t = 0; t < k.taps.size(); ++t) {
+        offsets.push_back(static_cast<double>(k.taps[t].x) * k.radius_mm / level_mm_per_texel);
+        weights.push_back(k.weights[t][c] / total);
+      }
+      blurRowOnce(row, offsets, weights, &next);
+      row.swap(next);
+      const std::vector<double> read_back = level == 0 ? row : readBackRow(row, scale);
+      for (std::size_t i = 0; i < read_back.size(); ++i) stages[p + 1][i][c] = read_back[i];
+    }
+  }
+  return stages;
+}
+
+std::vector<glm::dvec3> sumStages(const std::vector<BlurPassKernel>& kernels,
+                                  const std::vector<std::vector<glm::dvec3>>& stages) {
+  std::vector<glm::dvec3> sum(stages.empty() ? 0 : stages.front().size(), glm::dvec3(0.0));
+  const glm::dvec3 source_weight =
+      kernels.empty() ? glm::dvec3(1.0) : glm::dvec3(kernels.front().source_weight);
+  for (std::size_t i = 0; i < sum.size(); ++i) sum[i] = source_weight * stages[0][i];
+  for (std::size_t k = 0; k < kernels.size() && k + 1 < stages.size(); ++k) {
+    for (std::size_t i = 0; i < sum.size(); ++i) {
+      sum[i] += glm::dvec3(kernels[k].stage_weight) * stages[k + 1][i];
     }
   }
   return sum;

@@ -52,12 +52,45 @@ struct BlurPassKernel {
 // every distance of the profile.
 std::vector<BlurPassKernel> fitBlurKernels(int passes, int disc_taps, float radius_scale = 1.0f);
 
+// Per-axis variance (mm^2) that reading texels `spacing_mm` apart with linear (bilinear)
+// interpolation adds, averaged over where the reading point falls between two texels: at
+// fraction f of the way from one to the next the weights 1 - f and f sit f h and (1 - f) h
+// from the point, so the read's own second moment is (1 - f) f^2 h^2 + f (1 - f)^2 h^2 =
+// f (1 - f) h^2, whose mean over f in [0, 1] is h^2 / 6 (the tent's second moment). It applies
+// to every bilinear tap of a pass and to the final pass's read-back of a stage. 0 for 0.
+double bilinearReconstructionVariance(double spacing_mm);
+// Per-axis variance (mm^2) that coverage-weighted 2x downsampling (DownsamplePass, 2x2 means)
+// adds going from texels `from_mm` apart to `to_mm` apart (to = from * 2^L): each step
+// averages two texels h/2 either side of the new centre, h^2 / 4, and over L steps from h0
+// that sums to h0^2 (4^L - 1) / 12 = (to^2 - from^2) / 12. 0 when to <= from.
+double downsampleVariance(double from_mm, double to_mm);
+
+// The fit for stages at levels: `stage_spacing_mm[s]`, s = 0..passes, is the texel spacing
+// (mm per texel at kernel multiplier 1) stage s lives at: [0] the base the irradiance is
+// rendered at, [k] the level pass k writes. The GPU path this models (blurLightMapRowStages):
+// pass k's source, stage k - 1, is downsampled to pass k's level when that is coarser (adds
+// downsampleVariance), the pass's taps read it bilinearly (adds
+// bilinearReconstructionVariance of the level), and the final pass reads stage k bilinearly
+// from its level (adds it once more; stage 0 is computed per pixel and never read back). Each
+// pass's increment is the fitted one less what those add, so each stage as the final pass
+// reads it keeps the fit's cumulative variance; an increment that would go below 5% of the
+// fitted one is held there (the residual then shows it). Empty or all-zero spacings give
+// fitBlurKernels(passes, disc_taps, radius_scale) exactly; otherwise passes + 1 entries.
+std::vector<BlurPassKernel> fitBlurKernels(int passes, int disc_taps, float radius_scale,
+                                           const std::vector<double>& stage_spacing_mm);
+
 // How well K passes, combined with their stage weights, approximate the profile: the largest
 // error of the encircled energy, max over r of |E_fit(r) - E_profile(r)|, per channel, as a
 // share of all scattered light (0: exact). With no blur the fit is a delta and misplaces all
 // the light the profile scatters beyond its own delta: 0.767, 0.545, 0.351 for r, g, b. Uses
 // the kernels' discrete variances and weights, so a mis-set weight shows.
 glm::dvec3 profileFitResidual(const std::vector<BlurPassKernel>& kernels);
+// The same for stages at levels (`stage_spacing_mm` as fitBlurKernels takes it): stage k's
+// variance as the final pass reads it is then the kernels' up to k plus what the
+// downsampling, the taps' and the read-back's bilinear reconstruction add. Empty spacings:
+// the overload above.
+glm::dvec3 profileFitResidual(const std::vector<BlurPassKernel>& kernels,
+                              const std::vector<double>& stage_spacing_mm);
 
 // The blur across a straight edge that runs along the light map's v axis, computed on the CPU
 // as shaders_es/poisson_blur.frag computes it: `stage0` holds the unblurred light at the texel
@@ -68,6 +101,22 @@ glm::dvec3 profileFitResidual(const std::vector<BlurPassKernel>& kernels);
 // channel at the same texel centres: what the combined light map holds across a shadow edge.
 std::vector<glm::dvec3> blurLightMapRow(const std::vector<BlurPassKernel>& kernels,
                                         const std::vector<double>& stage0, double mm_per_texel);
+
+// What the GPU does with stages at levels, on one row (full coverage, constant along v): pass
+// k runs at level `pass_levels[k]` (0 = the row's own texels, level L = texels 2^L times
+// wider, the row's length divisible by 2^L). Its source, stage k - 1 (stage 0 at level 0),
+// is first downsampled 2x per level (DownsamplePass: pairwise means) to the pass's level if
+// it is finer; the pass then blurs as blurLightMapRow does at mm_per_texel * 2^L (taps read
+// with linear interpolation, clamped at the row's ends); each stage is read back at the
+// row's texel centres by linear interpolation from its level (the final pass's bilinear
+// lookup, clamped to the level's texel centres). Returns the stages themselves, stage 0
+// first: stages[k][i] is stage k per channel at texel i (weights are not applied).
+std::vector<std::vector<glm::dvec3>> blurLightMapRowStages(
+    const std::vector<BlurPassKernel>& kernels, const std::vector<double>& stage0,
+    double mm_per_texel, const std::vector<int>& pass_levels);
+// The stage sum of those stages with the kernels' weights (source_weight on stage 0).
+std::vector<glm::dvec3> sumStages(const std::vector<BlurPassKernel>& kernels,
+                                  const std::vector<std::vector<glm::dvec3>>& stages);
 
 // Per-axis variance (mm^2) of a discrete, normalised filter with these taps and weights.
 glm::dvec3 discreteVariance(const std::vector<glm::vec2>& taps,

@@ -18,14 +18,15 @@ void CullPass::setDilationRing(const std::vector<RingSpan>& spans, int size) {
         triangles.end(),
         {{left, bottom}, {right, bottom}, {right, top}, {left, bottom}, {right, top}, {left, top}});
   }
-  ring_vertex_count_ = static_cast<GLsizei>(triangles.size());
+  Ring& ring = rings_[size];
+  ring.vertex_count = static_cast<GLsizei>(triangles.size());
   if (triangles.empty()) return;
-  if (!ring_vertex_array_) {
-    ring_vertex_array_ = genVertexArray();
-    ring_vertices_ = genBuffer();
+  if (!ring.vertex_array) {
+    ring.vertex_array = genVertexArray();
+    ring.vertices = genBuffer();
   }
-  glBindVertexArray(ring_vertex_array_.get());
-  glBindBuffer(GL_ARRAY_BUFFER, ring_vertices_.get());
+  glBindVertexArray(ring.vertex_array.get());
+  glBindBuffer(GL_ARRAY_BUFFER, ring.vertices.get());
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(triangles.size() * sizeof(glm::vec2)),
                triangles.data(), GL_STATIC_DRAW);
   const GLint location = glGetAttribLocation(ring_program_.name(), "a_position");
@@ -38,9 +39,19 @@ void CullPass::setDilationRing(const std::vector<RingSpan>& spans, int size) {
   checkGl("cull pass: dilation ring (" + std::to_string(spans.size()) + " spans)");
 }
 
+bool CullPass::hasDilationRing(int size) const {
+  const auto it = rings_.find(size);
+  return it != rings_.end() && it->second.vertex_count > 0;
+}
+
 void CullPass::run(const RenderTarget& target, const std::vector<MeshDraw>& skin, bool with_ring,
                    const glm::vec3& camera_position_head, float margin) const {
-  target.bindForDrawing();
+  run(target, target.width(), skin, with_ring, camera_position_head, margin);
+}
+
+void CullPass::run(const RenderTarget& target, int size, const std::vector<MeshDraw>& skin,
+                   bool with_ring, const glm::vec3& camera_position_head, float margin) const {
+  target.bindForDrawing(size, size);
   glDisable(GL_CULL_FACE);
   glDisable(GL_BLEND);
   glEnable(GL_DEPTH_TEST);
@@ -48,11 +59,16 @@ void CullPass::run(const RenderTarget& target, const std::vector<MeshDraw>& skin
   glDepthMask(GL_TRUE);
   glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);  // depth only: the mask
   glClearDepthf(1.0f);
+  // glClear ignores the viewport: the scissor keeps it to the square this size uses.
+  glEnable(GL_SCISSOR_TEST);
+  glScissor(0, 0, size, size);
   glClear(GL_DEPTH_BUFFER_BIT);
-  if (with_ring && ring_vertex_count_ > 0) {
+  glDisable(GL_SCISSOR_TEST);
+  const auto ring = rings_.find(size);
+  if (with_ring && ring != rings_.end() && ring->second.vertex_count > 0) {
     ring_program_.use();
-    glBindVertexArray(ring_vertex_array_.get());
-    glDrawArrays(GL_TRIANGLES, 0, ring_vertex_count_);
+    glBindVertexArray(ring->second.vertex_array.get());
+    glDrawArrays(GL_TRIANGLES, 0, ring->second.vertex_count);
     glBindVertexArray(0);
   }
   program_.use();

@@ -4,6 +4,8 @@
 // early-z skips the culled texels before their fragment shaders run.
 #pragma once
 
+#include <map>
+
 #include "gl/program.hpp"
 #include "passes/pass_inputs.hpp"
 
@@ -18,18 +20,30 @@ class CullPass {
   struct RingSpan {
     int y, x0, x1;
   };
+  // One ring per size: setting a size again replaces that size's ring, the others stay (each
+  // level of a view-sized light map has its own).
   void setDilationRing(const std::vector<RingSpan>& spans, int size);
-  // `target`: a light map whose depth attachment is the shared cull mask. `with_ring`: also
-  // keep the dilation ring (when a blur dilates).
+  bool hasDilationRing(int size) const;
+  // `target`: a light map whose depth attachment is the shared cull mask, written whole.
+  // `with_ring`: also keep the dilation ring (when a blur dilates), the one set for the
+  // target's width.
   void run(const RenderTarget& target, const std::vector<MeshDraw>& skin, bool with_ring,
+           const glm::vec3& camera_position_head, float margin) const;
+  // The mask over (0,0)..(size, size) of `target`'s depth (a level, or a view-sized base):
+  // the ring set for `size`. The depth outside the viewport is left as it was, and no pass
+  // drawn at this size reads it.
+  void run(const RenderTarget& target, int size, const std::vector<MeshDraw>& skin, bool with_ring,
            const glm::vec3& camera_position_head, float margin) const;
 
  private:
+  struct Ring {
+    VertexArrayName vertex_array;
+    BufferName vertices;
+    GLsizei vertex_count = 0;
+  };
   Program program_;
   Program ring_program_;
-  VertexArrayName ring_vertex_array_;
-  BufferName ring_vertices_;
-  GLsizei ring_vertex_count_ = 0;
+  std::map<int, Ring> rings_;  // by light-map size
 };
 
 }  // namespace skin

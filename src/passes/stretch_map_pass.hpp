@@ -14,6 +14,9 @@ class StretchMapPass {
  public:
   StretchMapPass();
   void run(const RenderTarget& stretch_map, const std::vector<MeshDraw>& skin) const;
+  // Into (0,0)..(size, size) of `stretch_map`: mm per texel of a `size` raster (pass `size` as
+  // BlurInputs::stretch_size).
+  void run(const RenderTarget& stretch_map, int size, const std::vector<MeshDraw>& skin) const;
 
  private:
   Program program_;
