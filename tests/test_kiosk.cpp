@@ -557,6 +557,30 @@ TEST_F(KioskTest, KeepsOnlyTheLastKDumps) {
 
 // A disk of room for about three frames, through the write hook: writes past it fail with
 // ENOSPC as a full file system's do.
+// The GPIO chip goes away at 0.5 s and comes back at 1.5 s (an expander's cable, a driver
+// reload): rendering never stops, the preset stays, the switch re-opens with back-off, the
+// position moved while it was gone takes effect, and the run's report counts the outage.
+TEST_F(KioskTest, GpioChipThatDisappearsAndReturnsIsReopenedWhileRenderingGoesOn) {
+  {
+    std::ofstream out((dir_ / "switch.txt").string());
+    out << "initial 0\n500 gone\n1000 1 1\n1500 back\n";
+  }
+  KioskOptions o = smallKiosk();
+  o.frames = 120;  // 4 s at the board's 30 fps on the frame clock
+  o.gpio_script = (dir_ / "switch.txt").string();
+  std::vector<std::string> lines;
+  KioskHooks hooks;
+  hooks.log = [&](const std::string& line) { lines.push_back(line); };
+  KioskReport report;
+  ASSERT_EQ(runKioskLoop(o, hooks, &report), 0);
+  EXPECT_EQ(report.frames, 120);
+  EXPECT_EQ(report.recoveries, 0);
+  EXPECT_EQ(report.gpio_outages, 1);
+  EXPECT_EQ(report.gpio_reopens, 1);
+  EXPECT_GE(report.gpio_reopen_attempts, 1);
+  EXPECT_GE(report.preset_changes, 1);  // the edge scripted while the chip was away
+}
+
 TEST_F(KioskTest, FullDiskThroughTheWriteHookRemovesOldDumpsAndDumpingResumes) {
   KioskOptions o = smallKiosk();
   o.quality = "low";
