@@ -56,7 +56,8 @@ TEST(KmsDisplayTest, KioskWithoutADisplayExits2NamingWhatIsMissing) {
     GTEST_SKIP() << "this machine has /dev/dri/card0: the no-display path is not reachable";
   }
   const std::string command =
-      std::string(SKINRENDER_EXE) + " kiosk --output kms --frames 1 --status-every 0 2>&1";
+      std::string(SKINRENDER_EXE) +
+      " kiosk --output kms --display-timeout 1 --frames 1 --status-every 0 2>&1";
   const auto start = std::chrono::steady_clock::now();
   FILE* pipe = popen(command.c_str(), "r");
   ASSERT_NE(pipe, nullptr);
@@ -68,10 +69,13 @@ TEST(KmsDisplayTest, KioskWithoutADisplayExits2NamingWhatIsMissing) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   ASSERT_TRUE(WIFEXITED(status)) << output;
   EXPECT_EQ(WEXITSTATUS(status), 2) << output;
-  EXPECT_LT(seconds, OutputChoice().kms_spec.display_timeout_s + 5.0) << output;
+  // It waited for the display the whole timeout before giving up (a lower bound, not a
+  // timing: a hang is ctest's timeout to catch, and how long start-up takes is no test's
+  // business on shared cores or under a sanitizer).
+  EXPECT_GE(seconds, 1.0) << output;
   EXPECT_NE(output.find("waiting for a display"), std::string::npos) << output;
   EXPECT_NE(output.find("no DRM device"), std::string::npos) << output;
-  EXPECT_NE(output.find("gave up after --display-timeout"), std::string::npos) << output;
+  EXPECT_NE(output.find("gave up after --display-timeout 1 s"), std::string::npos) << output;
 }
 
 }  // namespace
