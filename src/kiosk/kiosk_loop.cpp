@@ -459,10 +459,9 @@ class KioskLoop {
       consecutive_failures_ = 0;
       // The frame's own cost: on a display, present() waits for the flip the pacing asks for,
       // and that wait is the refresh period, not the renderer's.
-      const double work_ms =
-          std::max(0.0, std::chrono::duration<double, std::milli>(Clock::now() - frame_start)
-                                .count() -
-                            gpu_.display->lastPresentWaitMs());
+      const double work_ms = std::max(
+          0.0, std::chrono::duration<double, std::milli>(Clock::now() - frame_start).count() -
+                   gpu_.display->lastPresentWaitMs());
       // As kmscube does, the first frame (shader compilation, first use) is not timed.
       if (frame > 0) {
         total_.add(work_ms);
