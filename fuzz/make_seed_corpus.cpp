@@ -3,6 +3,7 @@
 // the loader refuses. Only files this project generates; no third-party data.
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -195,6 +196,27 @@ int main(int argc, char** argv) {
         static_cast<int>(d["accessors"].size() - 1);
   });
   variant("instances", [](json& d, Bytes&) {
+    d["scenes"][0]["nodes"] = json::array();
+    for (int i = 0; i < 2000; ++i) {
+      d["nodes"].push_back({{"mesh", 0}});
+      d["scenes"][0]["nodes"].push_back(d["nodes"].size() - 1);
+    }
+  });
+  // The shape of the fuzzer's first slow input: many nodes placing one mesh whose UVs are
+  // outside [0,1], so each object would be remapped and overlap-checked were it not shared.
+  variant("instances_tiled_uvs", [](json& d, Bytes& b) {
+    const int uv = d["meshes"][0]["primitives"][0]["attributes"]["TEXCOORD_0"].get<int>();
+    const int view = d["accessors"][uv]["bufferView"].get<int>();
+    const std::size_t at = d["bufferViews"][view].value("byteOffset", std::size_t{0});
+    const std::size_t floats = d["accessors"][uv]["count"].get<std::size_t>() * 2;
+    for (std::size_t i = 0; i < floats; ++i) {
+      float v = 0.0f;
+      std::memcpy(&v, &b[at + 4 * i], 4);
+      v = 3.0f * v - 1.0f;  // [0,1] → [-1,2]: tiled
+      std::memcpy(&b[at + 4 * i], &v, 4);
+    }
+    d["accessors"][uv].erase("min");
+    d["accessors"][uv].erase("max");
     d["scenes"][0]["nodes"] = json::array();
     for (int i = 0; i < 2000; ++i) {
       d["nodes"].push_back({{"mesh", 0}});

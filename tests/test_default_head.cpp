@@ -326,8 +326,8 @@ TEST(DefaultHead, IsDeterministicAndReportsItsSize) {
             fullHead().objects[0].material.base_color->pixels);
   std::size_t vertices = 0, triangles = 0;
   for (const auto& o : again.objects) {
-    vertices += o.mesh.vertexCount();
-    triangles += o.mesh.triangleCount();
+    vertices += o.mesh->vertexCount();
+    triangles += o.mesh->triangleCount();
   }
   // Informational (not a timed test): the closing note quotes it.
   std::cout << "built-in head: " << vertices << " vertices, " << triangles << " triangles (skin "

@@ -647,7 +647,7 @@ TEST_F(ExtremesTest, ZeroAndNanNormalsLightNothingAndPoisonNothing) {
     for (bool cull : {false, true}) {
       SCOPED_TRACE(std::string(c.name) + (cull ? ", culled" : ""));
       Scene scene = quadScene(0.02f, test::light({0.3f, 0.2f, 1.0f}, 1.0f, true));
-      c.edit(scene.objects[0].mesh);
+      c.edit(scene.objects[0].mesh.edit());
       RenderSettings s = smallSettings(32, 2);
       s.cull = cull;
       const Frame f = render(caps(), scene, s);
@@ -667,7 +667,7 @@ TEST_F(ExtremesTest, ZeroAreaTrianglesInUvAndIn3dAreHarmless) {
 
   // Zero UV area: distinct positions, one UV point, and a UV line: rasterise to nothing.
   Scene uv = plain;
-  Mesh& m = uv.objects[0].mesh;
+  Mesh& m = uv.objects[0].mesh.edit();
   auto add = [](Mesh& mesh, std::initializer_list<glm::vec3> p, std::initializer_list<glm::vec2> t,
                 glm::vec3 normal) {
     const auto base = static_cast<std::uint32_t>(mesh.positions.size());
@@ -689,7 +689,7 @@ TEST_F(ExtremesTest, ZeroAreaTrianglesInUvAndIn3dAreHarmless) {
   // Zero 3-D area with UV area: one point, and a line. The stretch map holds its minimum
   // (2^-10 mm per texel) there, so the disc spans thousands of texels; still a convex mix.
   Scene flat = plain;
-  Mesh& n = flat.objects[0].mesh;
+  Mesh& n = flat.objects[0].mesh.edit();
   add(n, {{0.005f, 0.005f, 0}, {0.005f, 0.005f, 0}, {0.005f, 0.005f, 0}},
       {{0.6f, 0.1f}, {0.95f, 0.1f}, {0.95f, 0.45f}}, {0, 0, 1});
   add(n, {{0, 0, 0}, {0.01f, 0, 0}, {0.005f, 0, 0}}, {{0.6f, 0.6f}, {0.95f, 0.6f}, {0.95f, 0.95f}},

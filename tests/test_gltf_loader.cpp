@@ -260,7 +260,7 @@ TEST(GeneratedGltf, NonIndexedTrianglesGetSequentialIndices) {
   GltfFile f;
   f.primitive({{"POSITION", f.floats({0, 0, 0, 0.2f, 0, 0, 0, 0.2f, 0}, "VEC3", 3)},
                {"TEXCOORD_0", f.floats({0, 0, 1, 0, 0, 1}, "VEC2", 2)}});
-  EXPECT_EQ(loadText(f.gltfText()).scene.objects[0].mesh.indices,
+  EXPECT_EQ(loadText(f.gltfText()).scene.objects[0].mesh->indices,
             (std::vector<std::uint32_t>{0, 1, 2}));
   EXPECT_MESSAGE([&] { loadText(quad(-1).gltfText()); }, "mesh 0 primitive 0",
                  "4 vertices (not indexed) is not a multiple of 3");
@@ -270,8 +270,8 @@ TEST(GeneratedGltf, GlbAndGltfLoadTheSame) {
   const GltfFile f = quad();
   const LoadResult a = loadText(f.gltfText());
   const LoadResult b = loadBytes(f.glb());
-  EXPECT_EQ(a.scene.objects[0].mesh.positions, b.scene.objects[0].mesh.positions);
-  EXPECT_EQ(a.scene.objects[0].mesh.uv0, b.scene.objects[0].mesh.uv0);
+  EXPECT_EQ(a.scene.objects[0].mesh->positions, b.scene.objects[0].mesh->positions);
+  EXPECT_EQ(a.scene.objects[0].mesh->uv0, b.scene.objects[0].mesh->uv0);
 }
 
 TEST(GeneratedGltf, NormalizedByteAndShortUvsAreScaled) {
@@ -375,11 +375,11 @@ TEST(GeneratedGltf, MissingTangentsAreComputedWhenANormalMapNeedsThem) {
   const SceneObject& o = r.scene.objects[0];
   ASSERT_TRUE(o.material.normal_map);
   EXPECT_FLOAT_EQ(o.material.normal_scale, 0.5f);
-  ASSERT_EQ(o.mesh.tangents.size(), o.mesh.vertexCount());
+  ASSERT_EQ(o.mesh->tangents.size(), o.mesh->vertexCount());
   for (std::size_t i = 49 * 2; i < 49 * 22; ++i) {  // away from the poles
-    const glm::vec3 p = o.mesh.positions[i];
+    const glm::vec3 p = o.mesh->positions[i];
     const glm::vec3 dpdu = glm::normalize(glm::vec3(p.z, 0, -p.x));  // d/dφ of the sphere
-    EXPECT_GT(glm::dot(glm::vec3(o.mesh.tangents[i]), dpdu), std::cos(4.0f * kPi / 180)) << i;
+    EXPECT_GT(glm::dot(glm::vec3(o.mesh->tangents[i]), dpdu), std::cos(4.0f * kPi / 180)) << i;
   }
 }
 
@@ -462,8 +462,8 @@ TEST(GeneratedGltf, SidecarAttachesExternalImages) {
   ASSERT_TRUE(o.material.base_color && o.material.normal_map && o.material.specular_map);
   EXPECT_EQ(o.material.base_color->pixels, (std::vector<std::uint8_t>{200, 100, 50}));
   EXPECT_FLOAT_EQ(o.material.roughness, 0.3f);
-  EXPECT_EQ(o.mesh.tangents.size(), 4u);  // the attached normal map needs them
-  ASSERT_EQ(r.warnings.size(), 1u);       // the unknown key
+  EXPECT_EQ(o.mesh->tangents.size(), 4u);  // the attached normal map needs them
+  ASSERT_EQ(r.warnings.size(), 1u);        // the unknown key
   EXPECT_NE(r.warnings[0].find("colour"), std::string::npos);
 
   dir.write("bad.json", R"({"meshes": {"*": {"normal": "missing.png"}}})");
@@ -533,7 +533,7 @@ TEST(GeneratedGltf, SomeDegenerateTrianglesAreDroppedWithAWarning) {
   f.doc["meshes"][0]["primitives"][0]["indices"] =
       f.accessor(std::vector<std::uint16_t>{0, 1, 2, 0, 0, 1}, 5123, "SCALAR", 6);
   const LoadResult r = loadText(f.gltfText());
-  EXPECT_EQ(r.scene.objects[0].mesh.triangleCount(), 1u);
+  EXPECT_EQ(r.scene.objects[0].mesh->triangleCount(), 1u);
   ASSERT_EQ(r.warnings.size(), 1u);
   EXPECT_NE(r.warnings[0].find("dropped 1 degenerate"), std::string::npos);
 }
@@ -774,13 +774,13 @@ TEST(RoundTrip, AWrittenSceneLoadsBackTheSame) {
   Scene s;
   s.name = "rt";
   SceneObject skin;
-  skin.mesh.name = "face";
-  skin.mesh.positions = {{0, 0, 0}, {0.2f, 0, 0}, {0.2f, 0.2f, 0}, {0, 0.2f, 0}};
-  skin.mesh.normals = {{0, 0, 1}, {0, 0, 1}, {0, 0, 1}, {0, 0, 1}};
-  skin.mesh.tangents = {{1, 0, 0, 1}, {1, 0, 0, 1}, {1, 0, 0, -1}, {1, 0, 0, 1}};
-  skin.mesh.uv0 = {{0, 1}, {1, 1}, {1, 0}, {0, 0}};
-  skin.mesh.uv1 = {{0, 0.5f}, {0.5f, 0.5f}, {0.5f, 0}, {0, 0}};
-  skin.mesh.indices = {0, 1, 2, 0, 2, 3};
+  skin.mesh.edit().name = "face";
+  skin.mesh.edit().positions = {{0, 0, 0}, {0.2f, 0, 0}, {0.2f, 0.2f, 0}, {0, 0.2f, 0}};
+  skin.mesh.edit().normals = {{0, 0, 1}, {0, 0, 1}, {0, 0, 1}, {0, 0, 1}};
+  skin.mesh.edit().tangents = {{1, 0, 0, 1}, {1, 0, 0, 1}, {1, 0, 0, -1}, {1, 0, 0, 1}};
+  skin.mesh.edit().uv0 = {{0, 1}, {1, 1}, {1, 0}, {0, 0}};
+  skin.mesh.edit().uv1 = {{0, 0.5f}, {0.5f, 0.5f}, {0.5f, 0}, {0, 0}};
+  skin.mesh.edit().indices = {0, 1, 2, 0, 2, 3};
   skin.material.name = "skinMat";
   skin.material.base_color = Image{2, 1, 3, {250, 200, 150, 10, 20, 30}};
   skin.material.normal_map = Image{1, 1, 3, {128, 128, 255}};
@@ -791,7 +791,7 @@ TEST(RoundTrip, AWrittenSceneLoadsBackTheSame) {
   skin.material.normal_scale = 0.7f;
   skin.model = glm::translate(glm::mat4(1), glm::vec3(0, 0.1f, 0));
   SceneObject hair = skin;
-  hair.mesh.name = "hair";
+  hair.mesh.edit().name = "hair";
   hair.role = MeshRole::kHair;
   hair.material.name = "hairMat";
   s.objects = {skin, hair};
@@ -809,13 +809,13 @@ TEST(RoundTrip, AWrittenSceneLoadsBackTheSame) {
   for (int i = 0; i < 2; ++i) {
     const SceneObject& a = s.objects[i];
     const SceneObject& b = r.scene.objects[i];
-    EXPECT_EQ(a.mesh.name, b.mesh.name);
-    EXPECT_EQ(a.mesh.positions, b.mesh.positions);
-    EXPECT_EQ(a.mesh.normals, b.mesh.normals);
-    EXPECT_EQ(a.mesh.tangents, b.mesh.tangents);
-    EXPECT_EQ(a.mesh.uv0, b.mesh.uv0);
-    EXPECT_EQ(a.mesh.uv1, b.mesh.uv1);
-    EXPECT_EQ(a.mesh.indices, b.mesh.indices);
+    EXPECT_EQ(a.mesh->name, b.mesh->name);
+    EXPECT_EQ(a.mesh->positions, b.mesh->positions);
+    EXPECT_EQ(a.mesh->normals, b.mesh->normals);
+    EXPECT_EQ(a.mesh->tangents, b.mesh->tangents);
+    EXPECT_EQ(a.mesh->uv0, b.mesh->uv0);
+    EXPECT_EQ(a.mesh->uv1, b.mesh->uv1);
+    EXPECT_EQ(a.mesh->indices, b.mesh->indices);
     EXPECT_EQ(a.role, b.role);
     EXPECT_EQ(a.model, b.model);
     EXPECT_EQ(a.material.base_color->pixels, b.material.base_color->pixels);
@@ -889,7 +889,7 @@ TEST(MemoryBudget, UnreferencedImagesAreNotDecoded) {
   f.doc["materials"] = {{{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}}};
   f.doc["meshes"][0]["primitives"][0]["material"] = 0;
   EXPECT_MESSAGE([&] { loadBytes(f.glb(), small); }, "gen.glb", "over the memory budget",
-                 "image 0 (16384x16384x4 decoded, 3 copies)");
+                 "image 0 (16384x16384x4 decoded, 4 copies)");
 }
 
 TEST(MemoryBudget, InstancesCountTheirCopies) {
@@ -904,6 +904,33 @@ TEST(MemoryBudget, InstancesCountTheirCopies) {
                  "over the limit of 3");
   o.max_scene_objects = 4;
   EXPECT_EQ(loadText(f.gltfText(), o).scene.objects.size(), 4u);
+}
+
+// The fuzzer's slow input (2,000 nodes placing one mesh whose UVs need remapping): each
+// primitive is decoded, remapped and checked once, and every instance shares that one mesh,
+// so the overlap check and its warning happen once, not 2,000 times.
+TEST(Instancing, InstancesShareOneFinishedMesh) {
+  GltfFile f = quad();
+  std::vector<float> uv = {0, 1, 2, 1, 1, 0, 0, 0};
+  f.doc["meshes"][0]["primitives"][0]["attributes"]["TEXCOORD_0"] = f.floats(uv, "VEC2", 2);
+  for (int i = 1; i < 2000; ++i) {
+    f.doc["nodes"].push_back({{"mesh", 0}, {"translation", {0.0005 * i, 0, 0}}});
+    f.doc["scenes"][0]["nodes"].push_back(i);
+  }
+  const LoadResult r = loadText(f.gltfText());
+  ASSERT_EQ(r.scene.objects.size(), 2000u);
+  EXPECT_EQ(r.warnings.size(), 1u);  // the remap, once
+  for (const SceneObject& o : r.scene.objects) {
+    EXPECT_TRUE(o.mesh.sharesDataWith(r.scene.objects[0].mesh));
+  }
+  EXPECT_EQ(r.scene.objects[0].mesh->uv1[1], glm::vec2(1, 0.5f));
+  EXPECT_NE(r.scene.objects[1].model, r.scene.objects[2].model);
+  // Editing one object's mesh copies it first: the others keep theirs.
+  Scene copy = r.scene;
+  copy.objects[5].mesh.edit().positions[0] = glm::vec3(9.0f);
+  EXPECT_FALSE(copy.objects[5].mesh.sharesDataWith(copy.objects[6].mesh));
+  EXPECT_EQ(copy.objects[6].mesh->positions[0], glm::vec3(0.0f));
+  EXPECT_EQ(r.scene.objects[5].mesh->positions[0], glm::vec3(0.0f));
 }
 
 TEST(AssetFolders, UrisInsideTheFolderLoadAndEscapesAreRefusedByName) {
@@ -962,20 +989,20 @@ TEST_F(SharedAssets, LeePerrySmithLoadsWithItsSideMaps) {
   const LoadResult r = loadGltfScene(file("LeePerrySmith/LeePerrySmith.glb"), o);
   ASSERT_EQ(r.scene.objects.size(), 1u);
   const SceneObject& head = r.scene.objects[0];
-  EXPECT_EQ(head.mesh.vertexCount(), 9279u);
-  EXPECT_EQ(head.mesh.triangleCount(), 53052u / 3);
+  EXPECT_EQ(head.mesh->vertexCount(), 9279u);
+  EXPECT_EQ(head.mesh->triangleCount(), 53052u / 3);
   EXPECT_EQ(head.role, MeshRole::kSkin);
   ASSERT_TRUE(head.material.base_color && head.material.normal_map && head.material.specular_map);
   EXPECT_EQ(head.material.base_color->width, 1024);
-  EXPECT_EQ(head.mesh.tangents.size(), 9279u);  // computed for the attached normal map
-  const Bounds b = worldBounds(r.scene);        // 8.6 units across: rescaled to a head
+  EXPECT_EQ(head.mesh->tangents.size(), 9279u);  // computed for the attached normal map
+  const Bounds b = worldBounds(r.scene);         // 8.6 units across: rescaled to a head
   EXPECT_NEAR(std::max({b.max.x - b.min.x, b.max.y - b.min.y, b.max.z - b.min.z}), 0.25f, 1e-3f);
   EXPECT_FALSE(r.scene.camera_from_file);
 }
 
 TEST_F(SharedAssets, TexturedSamplesLoad) {
   const LoadResult duck = loadGltfScene(file("Duck/Duck.glb"));
-  EXPECT_EQ(duck.scene.objects[0].mesh.vertexCount(), 2399u);
+  EXPECT_EQ(duck.scene.objects[0].mesh->vertexCount(), 2399u);
   EXPECT_TRUE(duck.scene.objects[0].material.base_color);
   EXPECT_TRUE(duck.scene.camera_from_file);
   LoadOptions reject;
@@ -989,14 +1016,14 @@ TEST_F(SharedAssets, TexturedSamplesLoad) {
     const SceneObject& o = r.scene.objects[0];
     EXPECT_TRUE(o.material.base_color) << f;
     EXPECT_EQ(o.material.base_color->width, std::string(f) == "Cube/Cube.gltf" ? 512 : 211);
-    EXPECT_FALSE(firstUvOutsideUnitSquare(o.mesh.lightMapUv())) << f;
-    EXPECT_TRUE(firstUvOutsideUnitSquare(o.mesh.uv0)) << f << ": the textures still tile";
+    EXPECT_FALSE(firstUvOutsideUnitSquare(o.mesh->lightMapUv())) << f;
+    EXPECT_TRUE(firstUvOutsideUnitSquare(o.mesh->uv0)) << f << ": the textures still tile";
     ASSERT_FALSE(r.warnings.empty()) << f;
     EXPECT_NE(r.warnings[0].find("(TEXCOORD_0) spans"), std::string::npos) << r.warnings[0];
     EXPECT_MESSAGE([&] { loadGltfScene(file(f), reject); }, f, "outside [0,1]");
   }
   const LoadResult cube = loadGltfScene(file("Cube/Cube.gltf"));
-  EXPECT_EQ(cube.scene.objects[0].mesh.tangents.size(), 36u);  // from the file
+  EXPECT_EQ(cube.scene.objects[0].mesh->tangents.size(), 36u);  // from the file
 }
 
 TEST_F(SharedAssets, UntexturedSamplesNeedTheOpaqueRole) {
@@ -1006,7 +1033,7 @@ TEST_F(SharedAssets, UntexturedSamplesNeedTheOpaqueRole) {
     EXPECT_MESSAGE([&] { loadGltfScene(file(f)); }, f, "needs a UV unwrap");
     const LoadResult r = loadGltfScene(file(f), opaque(dir));
     EXPECT_EQ(r.scene.objects[0].role, MeshRole::kOpaque) << f;
-    EXPECT_EQ(r.scene.objects[0].mesh.normals.size(), r.scene.objects[0].mesh.vertexCount());
+    EXPECT_EQ(r.scene.objects[0].mesh->normals.size(), r.scene.objects[0].mesh->vertexCount());
   }
   const Mesh tri = loadGltfScene(file("Triangle/glTF-Embedded/Triangle.gltf"), opaque(dir))
                        .scene.objects[0]

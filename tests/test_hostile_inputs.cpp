@@ -250,10 +250,10 @@ TEST_F(Hostile, ZeroFilledAccessorsJustUnderTheCountLimit) {
                  "largest item: mesh 0 primitive 0 (149999999 vertices"});
 }
 
-TEST_F(Hostile, ZeroFilledAccessorsUnderTheBudgetStillCountEveryCopy) {
-  // 3M vertices: 3M × (32 + 4 for the sequential indices) bytes = 103 MiB a copy, decoded
-  // once and copied into each of 10 instances: 1133 MiB, refused by the 1024 MB budget only
-  // because the copies count (one instance alone would be 240 MiB).
+TEST_F(Hostile, ZeroFilledAccessorsInstancedTenTimesAreDecodedOnce) {
+  // 3M zero-filled vertices (103 MiB as Mesh stores them) placed by 10 nodes: the instances
+  // share one decoded mesh, so the file stays within the budget and peak RSS of one copy, and
+  // is refused for what it is (every triangle has zero area), not for copies it never makes.
   json doc = quadDoc();
   doc["accessors"].push_back({{"componentType", 5126}, {"type", "VEC3"}, {"count", 3000000}});
   doc["accessors"].push_back({{"componentType", 5126}, {"type", "VEC2"}, {"count", 3000000}});
@@ -265,7 +265,25 @@ TEST_F(Hostile, ZeroFilledAccessorsUnderTheBudgetStillCountEveryCopy) {
     doc["scenes"][0]["nodes"].push_back(i);
   }
   expectRefused(write("copies.gltf", doc),
-                {"copies.gltf", "over the memory budget", "copied into 10 objects"});
+                {"copies.gltf", "mesh 0 primitive 0", "triangles are degenerate"});
+}
+
+TEST_F(Hostile, ImagesCopiedIntoEveryInstanceStillCount) {
+  // A material's images are copied into each object that uses it: a 4096² PNG header (64 MiB
+  // decoded) on a material placed by 20 nodes needs 23 copies, 1.5 GB, over the 1024 MB budget.
+  json doc = quadDoc();
+  doc["images"] = {{{"uri", dataUri("image/png", pngClaiming(4096, 4096))}}};
+  doc["textures"] = {{{"source", 0}}};
+  doc["materials"] = {{{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}}};
+  doc["meshes"][0]["primitives"][0]["material"] = 0;
+  doc["nodes"] = json::array();
+  doc["scenes"][0]["nodes"] = json::array();
+  for (int i = 0; i < 20; ++i) {
+    doc["nodes"].push_back({{"mesh", 0}});
+    doc["scenes"][0]["nodes"].push_back(i);
+  }
+  expectRefused(write("image_copies.gltf", doc), {"image_copies.gltf", "over the memory budget",
+                                                  "image 0 (4096x4096x4 decoded, 23 copies)"});
 }
 
 TEST_F(Hostile, HundredThousandNodesInstancingOneMesh) {

@@ -152,7 +152,7 @@ TEST(Validation, FindsTheFirstBadElement) {
 TEST(Bounds, WorldBoundsApplyTheModelMatrix) {
   Scene scene;
   SceneObject obj;
-  obj.mesh.positions = {{-1, -1, -1}, {1, 1, 1}};
+  obj.mesh.edit().positions = {{-1, -1, -1}, {1, 1, 1}};
   obj.model = glm::translate(glm::mat4(1.0f), glm::vec3(10, 0, 0)) *
               glm::scale(glm::mat4(1.0f), glm::vec3(0.5f));
   scene.objects.push_back(obj);

@@ -40,7 +40,7 @@ TEST(ReferenceVisibility, CoarseSphereIsUnshadowedWhereItsSmoothNormalFacesTheLi
   const glm::dvec3 l = glm::normalize(glm::dvec3(glm::vec3(light.direction)));
   int checked = 0, on_back_facing_triangles = 0;
   constexpr int kSteps = 16;
-  for (std::uint32_t t = 0; t < scene.objects[0].mesh.triangleCount(); ++t) {
+  for (std::uint32_t t = 0; t < scene.objects[0].mesh->triangleCount(); ++t) {
     for (int j = 0; j < kSteps; ++j) {
       for (int i = 0; i + j < kSteps; ++i) {
         // Barycentric grid inside the triangle, edges included (at 1e-3 of the way in).

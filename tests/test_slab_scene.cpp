@@ -124,7 +124,7 @@ TEST(SlabScene, OccluderIsAClosedBoxOutsideTheCameraView) {
     }
     // The slab's corners are outside the view too: the slab fills it.
     for (const glm::vec3& p :
-         {scene.objects[0].mesh.positions.front(), scene.objects[0].mesh.positions.back()}) {
+         {scene.objects[0].mesh->positions.front(), scene.objects[0].mesh->positions.back()}) {
       const glm::dvec4 q = clip * glm::dvec4(glm::dvec3(p), 1.0);
       EXPECT_GT(std::abs(q.x / q.w), 1.0);
       EXPECT_GT(std::abs(q.y / q.w), 1.0);
@@ -144,7 +144,7 @@ TEST(SlabScene, LoadSceneOrDefaultResolvesBuiltinNames) {
   const Scene slab = loadSceneOrDefault("builtin:slab", "");
   EXPECT_EQ(slab.name, "slab");
   ASSERT_EQ(slab.objects.size(), 2u);
-  EXPECT_EQ(slab.objects[0].mesh.positions, makeSlabScene().objects[0].mesh.positions);
+  EXPECT_EQ(slab.objects[0].mesh->positions, makeSlabScene().objects[0].mesh->positions);
   try {
     loadSceneOrDefault("builtin:nope", "");
     FAIL() << "builtin:nope was accepted";
@@ -164,7 +164,7 @@ TEST(SlabScene, LoadSceneOrDefaultBuiltinHeadIsTheDefaultHead) {
   const Scene empty = loadSceneOrDefault("", "");
   EXPECT_EQ(head.name, empty.name);
   ASSERT_EQ(head.objects.size(), empty.objects.size());
-  EXPECT_EQ(head.objects[0].mesh.positions, empty.objects[0].mesh.positions);
+  EXPECT_EQ(head.objects[0].mesh->positions, empty.objects[0].mesh->positions);
 }
 
 TEST(SlabScene, RayCastShadowEdgeIsWhereTheGeometrySays) {

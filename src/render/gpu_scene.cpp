@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <string>
 
 #include "passes/mesh_upload.hpp"
@@ -36,9 +37,11 @@ Texture2D uploadKernelSizeMap(const Image& image, const std::string& label) {
                    {GL_LINEAR, GL_LINEAR, GL_CLAMP_TO_EDGE}, label);
 }
 
-std::unique_ptr<GpuObject> uploadObject(const SceneObject& object, bool kernel_size_map) {
+std::unique_ptr<GpuObject> uploadObject(const SceneObject& object,
+                                        std::shared_ptr<const MeshBuffer> mesh,
+                                        bool kernel_size_map) {
   auto gpu = std::make_unique<GpuObject>();
-  gpu->mesh = uploadMesh(object.mesh);
+  gpu->mesh = std::move(mesh);
   gpu->role = object.role;
   gpu->model = glm::dmat4(object.model);
   const Material& m = object.material;
@@ -47,26 +50,26 @@ std::unique_ptr<GpuObject> uploadObject(const SceneObject& object, bool kernel_s
   gpu->material.specular_intensity = m.specular_intensity;
   gpu->material.normal_scale = m.normal_scale;
   if (m.base_color) {
-    gpu->albedo = uploadImage(*m.base_color, true, object.mesh.name + " base colour");
+    gpu->albedo = uploadImage(*m.base_color, true, object.mesh->name + " base colour");
     gpu->material.albedo = &gpu->albedo;
   }
   if (m.normal_map) {
-    gpu->normal_map = uploadImage(*m.normal_map, false, object.mesh.name + " normal map");
+    gpu->normal_map = uploadImage(*m.normal_map, false, object.mesh->name + " normal map");
     gpu->material.normal_map = &gpu->normal_map;
   }
   if (m.specular_map) {
-    gpu->specular_map = uploadImage(*m.specular_map, false, object.mesh.name + " specular map");
+    gpu->specular_map = uploadImage(*m.specular_map, false, object.mesh->name + " specular map");
     gpu->material.specular_map = &gpu->specular_map;
   }
   if (m.occlusion_map) {
-    gpu->occlusion_map = uploadImage(*m.occlusion_map, false, object.mesh.name + " occlusion");
+    gpu->occlusion_map = uploadImage(*m.occlusion_map, false, object.mesh->name + " occlusion");
     gpu->material.occlusion_map = &gpu->occlusion_map;
   }
   gpu->material.occlusion_strength = m.occlusion_strength;
   gpu->material.alpha_cutoff = 0.0f;  // glTF OPAQUE ignores alpha; hair blends instead
   if (kernel_size_map && m.kernel_size_map && object.role == MeshRole::kSkin) {
     gpu->kernel_size_map =
-        uploadKernelSizeMap(*m.kernel_size_map, object.mesh.name + " kernel size");
+        uploadKernelSizeMap(*m.kernel_size_map, object.mesh->name + " kernel size");
   }
   return gpu;
 }
@@ -74,8 +77,12 @@ std::unique_ptr<GpuObject> uploadObject(const SceneObject& object, bool kernel_s
 }  // namespace
 
 GpuScene::GpuScene(const Scene& scene, bool kernel_size_maps) {
+  // One buffer per distinct mesh: the instances of one (a glTF node tree) draw the same buffer.
+  std::map<const Mesh*, std::shared_ptr<const MeshBuffer>> buffers;
   for (const SceneObject& object : scene.objects) {
-    objects_.push_back(uploadObject(object, kernel_size_maps));
+    std::shared_ptr<const MeshBuffer>& mesh = buffers[&*object.mesh];
+    if (!mesh) mesh = std::make_shared<const MeshBuffer>(uploadMesh(object.mesh));
+    objects_.push_back(uploadObject(object, mesh, kernel_size_maps));
     if (!kernel_size_map_ && objects_.back()->kernel_size_map) {
       kernel_size_map_ = &objects_.back()->kernel_size_map;
     }
@@ -87,7 +94,7 @@ MeshDraw GpuScene::draw(std::size_t index, const DrawTransforms& transforms,
   const GpuObject& object = *objects_[index];
   const glm::dmat4 object_to_head = transforms.world_to_head * object.model;
   MeshDraw draw;
-  draw.mesh = &object.mesh;
+  draw.mesh = object.mesh.get();
   draw.object_to_head = glm::mat4(object_to_head);
   draw.normal_matrix = glm::mat3(glm::transpose(glm::inverse(glm::dmat3(object.model))));
   draw.object_to_clip = glm::mat4(transforms.head_to_clip * object_to_head);

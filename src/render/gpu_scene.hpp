@@ -21,7 +21,8 @@ namespace skin {
 inline constexpr double kShadowNormalOffsetTexels = 1.5;
 
 struct GpuObject {
-  MeshBuffer mesh;
+  // Shared by every object instancing the same mesh data (SharedMesh::sharesDataWith).
+  std::shared_ptr<const MeshBuffer> mesh;
   Texture2D albedo;
   Texture2D normal_map;
   Texture2D specular_map;

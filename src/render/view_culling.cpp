@@ -15,7 +15,7 @@ BoundingSphere headBoundingSphere(const Scene& scene) {
   for (const SceneObject& object : scene.objects) {
     if (has_skin && object.role != MeshRole::kSkin) continue;
     const glm::dmat4 model(object.model);
-    for (const glm::vec3& p : object.mesh.positions) {
+    for (const glm::vec3& p : object.mesh->positions) {
       const glm::dvec3 w = glm::dvec3(model * glm::dvec4(glm::dvec3(p), 1.0));
       lo = first ? w : glm::min(lo, w);
       hi = first ? w : glm::max(hi, w);

@@ -244,7 +244,7 @@ void append(Mesh& into, const Mesh& part) {
 SceneObject makeSkin(const DefaultHeadOptions& options) {
   SceneObject skin_object;
   skin_object.role = MeshRole::kSkin;
-  Mesh& mesh = skin_object.mesh;
+  Mesh& mesh = skin_object.mesh.edit();
   mesh.name = "head";
   const HeadGrid g = headGrid(std::max(options.grid, 4));
   addBand(mesh, g, HeadChart::kFace);
@@ -279,11 +279,11 @@ SceneObject makeSkin(const DefaultHeadOptions& options) {
 SceneObject makeEyes(const DefaultHeadOptions& options) {
   SceneObject eyes;
   eyes.role = MeshRole::kOpaque;
-  eyes.mesh.name = "eyes";
+  eyes.mesh.edit().name = "eyes";
   eyes.material.name = "eye";
   eyes.material.roughness = 0.12f;
   eyes.material.specular_intensity = 0.5f;  // wet cornea: a small, bright highlight
-  Mesh& mesh = eyes.mesh;
+  Mesh& mesh = eyes.mesh.edit();
   const int rings = std::max(6, options.grid / 4);
   const int segments = std::max(8, options.grid * 2 / 5);
   for (int side : {1, -1}) {
@@ -321,11 +321,11 @@ SceneObject makeEyes(const DefaultHeadOptions& options) {
 SceneObject makeHairFringe() {
   SceneObject hair;
   hair.role = MeshRole::kHair;
-  hair.mesh.name = "hair fringe";
+  hair.mesh.edit().name = "hair fringe";
   hair.material.name = "hair";
   hair.material.roughness = 0.3f;
   hair.material.specular_intensity = 0.02f;
-  Mesh& mesh = hair.mesh;
+  Mesh& mesh = hair.mesh.edit();
   constexpr int kCards = 7;
   constexpr int kRows = 6;  // each card bends along the forehead
   for (int c = 0; c < kCards; ++c) {

@@ -66,12 +66,13 @@
 //   - tinygltf's objects (nodes, meshes, primitives, accessors, materials... × their sizes),
 //   - every buffer's byteLength,
 //   - every instanced triangle primitive as Mesh stores it (positions, normals — computed
-//     when absent —, tangents when present or needed, UV sets, 32-bit indices), once for the
-//     decoded mesh and once per instance: each SceneObject holds its own copy of its mesh and
-//     material, as the renderer takes them. Accessors count by their declared count whether
-//     they have a buffer view or are zero-filled;
+//     when absent —, tangents when present or needed, UV sets, 32-bit indices), once: every
+//     instance's SceneObject shares the one decoded mesh (SharedMesh in scene.hpp, and one GPU
+//     buffer for it), and each object adds at most 1 KiB of its own. Accessors count by their
+//     declared count whether they have a buffer view or are zero-filled;
 //   - every image a used material references, width × height × channels from its header,
-//     once for tinygltf's decoded copy and once per material and per object holding it.
+//     once for tinygltf's decoded copy and once per material, per primitive and per object
+//     holding it (a material's images are copied into each object).
 //     Images no used material references are not decoded at all.
 // over `memory_budget_bytes`: one line naming the largest item and the budget. The default
 // budget is a quarter of MemTotal in /proc/meminfo, read at run time (512 MiB when that cannot

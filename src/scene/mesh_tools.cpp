@@ -307,7 +307,7 @@ Bounds worldBounds(const Scene& scene) {
            glm::vec3(std::numeric_limits<float>::lowest())};
   bool any = false;
   for (const SceneObject& o : scene.objects) {
-    for (const glm::vec3& p : o.mesh.positions) {
+    for (const glm::vec3& p : o.mesh->positions) {
       const glm::vec3 w = glm::vec3(o.model * glm::vec4(p, 1.0f));
       b.min = glm::min(b.min, w);
       b.max = glm::max(b.max, w);

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -70,8 +71,30 @@ struct Material {
   float alpha_cutoff = 0.5f;
 };
 
+// A mesh as scene objects hold it: one decoded copy shared by every object that instances it
+// (a glTF node tree placing one mesh 10,000 times holds it once, on the CPU and in the GPU
+// scene). Reading goes through `->`, `*` or the conversion to const Mesh&; edit() copies the
+// mesh first when another object shares it, so editing one object never changes another.
+class SharedMesh {
+ public:
+  SharedMesh() : mesh_(std::make_shared<Mesh>()) {}
+  SharedMesh(Mesh mesh) : mesh_(std::make_shared<Mesh>(std::move(mesh))) {}  // NOLINT: implicit
+
+  const Mesh& operator*() const { return *mesh_; }
+  const Mesh* operator->() const { return mesh_.get(); }
+  operator const Mesh&() const { return *mesh_; }  // NOLINT: implicit, read-only
+  Mesh& edit() {
+    if (mesh_.use_count() > 1) mesh_ = std::make_shared<Mesh>(*mesh_);
+    return *mesh_;
+  }
+  bool sharesDataWith(const SharedMesh& other) const { return mesh_ == other.mesh_; }
+
+ private:
+  std::shared_ptr<Mesh> mesh_;  // never null
+};
+
 struct SceneObject {
-  Mesh mesh;
+  SharedMesh mesh;
   Material material;
   MeshRole role = MeshRole::kSkin;
   glm::mat4 model{1.0f};  // object → world

@@ -48,7 +48,7 @@ SceneObject makeSlab(const SlabSceneOptions& options) {
   object.material.name = "slab-skin";
   object.material.base_color_factor = glm::vec4(options.albedo, options.albedo, options.albedo, 1);
   object.material.specular_intensity = options.specular_intensity;
-  Mesh& mesh = object.mesh;
+  Mesh& mesh = object.mesh.edit();
   mesh.name = "slab";
   const int n = options.grid;
   const double size_m = options.size_mm * 1e-3;
@@ -83,7 +83,7 @@ SceneObject makeOccluder(const SlabSceneOptions& options) {
   object.role = MeshRole::kOpaque;
   object.material.name = "slab-occluder";
   object.material.base_color_factor = glm::vec4(0.1f, 0.1f, 0.1f, 1.0f);
-  Mesh& mesh = object.mesh;
+  Mesh& mesh = object.mesh.edit();
   mesh.name = "slab-occluder";
   const OccluderBox box = occluderBox(options);
   // One quad per face with its own normal, corners counter-clockwise seen from outside.

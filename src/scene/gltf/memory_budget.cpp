@@ -268,6 +268,7 @@ SceneDemand chargeScene(const LoadContext& ctx, const json& doc, MemoryLedger& l
   const json* accessors = array(doc, "accessors");
   const json* materials = array(doc, "materials");
   std::vector<std::uint64_t> material_objects(materials ? materials->size() : 0, 0);
+  std::vector<std::uint64_t> material_primitives(material_objects.size(), 0);
   std::uint64_t scene_objects = 0;
   for (std::size_t m = 0; m < instances.size(); ++m) {
     if (instances[m] == 0) continue;
@@ -281,6 +282,7 @@ SceneDemand chargeScene(const LoadContext& ctx, const json& doc, MemoryLedger& l
       if (const std::optional<std::uint64_t> mat = size(member(&prim, "material"));
           mat && *mat < material_objects.size()) {
         material_objects[*mat] = add(material_objects[*mat], instances[m]);
+        material_primitives[*mat] = add(material_primitives[*mat], 1);
         material = entry(materials, *mat);
       }
       // Mesh as scene.hpp stores it: positions and normals (computed when absent) 12 bytes a
@@ -314,13 +316,12 @@ SceneDemand chargeScene(const LoadContext& ctx, const json& doc, MemoryLedger& l
                                         : vertices;
       if (mul(indices, 4) > largest_accessor) largest_accessor = mul(indices, 4);
       const std::uint64_t mesh_bytes = add(mul(vertices, vertex_bytes), mul(indices, 4));
-      // Decoded once (kept per mesh), copied into each instance's object, and while decoding
-      // the largest accessor's values are held twice (as read, then as vectors).
+      // Decoded once and shared by every instance's object (SharedMesh); while decoding the
+      // largest accessor's values are held twice (as read, then as vectors).
       ledger.add("mesh " + std::to_string(m) + " primitive " + std::to_string(p) + " (" +
                      std::to_string(vertices) + " vertices, " + std::to_string(indices) +
-                     " indices) decoded and copied into " + std::to_string(instances[m]) +
-                     " objects",
-                 add(mul(mesh_bytes, add(instances[m], 1)), largest_accessor));
+                     " indices) decoded once for " + std::to_string(instances[m]) + " objects",
+                 add(mesh_bytes, largest_accessor));
     }
   }
   if (scene_objects > ctx.options.max_scene_objects) {
@@ -328,6 +329,10 @@ SceneDemand chargeScene(const LoadContext& ctx, const json& doc, MemoryLedger& l
              " objects (mesh instances × triangle primitives), over the limit of " +
              std::to_string(ctx.options.max_scene_objects));
   }
+  // Each object itself: sizeof(SceneObject) (transform, role, Material fields, the shared
+  // mesh handle), with room for its strings on the heap.
+  static_assert(sizeof(SceneObject) <= 1024, "the per-object bound below");
+  ledger.add(std::to_string(scene_objects) + " scene objects", mul(scene_objects, 1024));
 
   SceneDemand demand;
   demand.image_copies.assign(arraySize(doc, "images"), 0);
@@ -337,8 +342,10 @@ SceneDemand chargeScene(const LoadContext& ctx, const json& doc, MemoryLedger& l
     for (std::uint64_t t : materialTextures((*materials)[m])) {
       const std::optional<std::uint64_t> source = size(member(entry(textures, t), "source"));
       if (!source || *source >= demand.image_copies.size()) continue;
-      // One copy in the converted material, one in each object holding it.
-      std::uint64_t copies = add(demand.image_copies[*source], add(material_objects[m], 1));
+      // One copy in the converted material, one in each primitive's finished object (the
+      // template its instances copy) and one in each object holding it.
+      std::uint64_t copies = add(demand.image_copies[*source],
+                                 add(add(material_objects[m], material_primitives[m]), 1));
       if (copies >= std::numeric_limits<std::uint32_t>::max())
         copies = std::numeric_limits<std::uint32_t>::max() - 1;
       demand.image_copies[*source] = static_cast<std::uint32_t>(copies);

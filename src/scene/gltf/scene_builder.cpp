@@ -169,7 +169,7 @@ void remapLightMapUvs(LoadContext& ctx, const PrimitiveMesh& pm, Mesh& m, const 
 void finishObject(LoadContext& ctx, const PrimitiveMesh& pm, SceneObject& obj) {
   const std::string where =
       "mesh " + std::to_string(pm.mesh_index) + " primitive " + std::to_string(pm.primitive_index);
-  Mesh& m = obj.mesh;
+  Mesh& m = obj.mesh.edit();
   if (obj.role == MeshRole::kSkin) {
     const int set = m.uv1.empty() ? 0 : 1;
     if (m.lightMapUv().empty()) {
@@ -366,32 +366,41 @@ Scene buildScene(LoadContext& ctx, SidecarApplier& sidecar) {
   scene.name = stemOf(ctx.file);
   std::map<int, std::vector<PrimitiveMesh>> meshes;
   std::map<int, Material> materials;
+  // Every instance of a primitive shares one finished object (its mesh data included): decoded,
+  // role-resolved, remapped and checked once, whatever the number of nodes that place it.
+  std::map<std::pair<int, int>, SceneObject> finished;
   for (const Instance& inst : walk.instances) {
     auto it = meshes.find(inst.mesh);
     if (it == meshes.end()) it = meshes.emplace(inst.mesh, convertMesh(ctx, inst.mesh)).first;
-    for (const PrimitiveMesh& pm : it->second) {
-      auto mit = materials.find(pm.material);
-      if (mit == materials.end()) {
-        mit = materials.emplace(pm.material, convertMaterial(ctx, pm.material)).first;
+    for (PrimitiveMesh& pm : it->second) {
+      const std::pair<int, int> key{pm.mesh_index, pm.primitive_index};
+      auto fit = finished.find(key);
+      if (fit == finished.end()) {
+        auto mit = materials.find(pm.material);
+        if (mit == materials.end()) {
+          mit = materials.emplace(pm.material, convertMaterial(ctx, pm.material)).first;
+        }
+        SceneObject obj;
+        obj.mesh = std::move(pm.mesh);  // the only copy from here on
+        obj.material = mit->second;
+        const std::string alpha =
+            pm.material >= 0 ? ctx.model.materials[static_cast<std::size_t>(pm.material)].alphaMode
+                             : "OPAQUE";
+        obj.role = alpha == "BLEND" || alpha == "MASK" ? MeshRole::kHair : MeshRole::kSkin;
+        const std::string mesh_what = "mesh " + std::to_string(pm.mesh_index);
+        if (auto r = roleFromExtras(ctx, ctx.docEntry("meshes", pm.mesh_index), mesh_what)) {
+          obj.role = *r;
+        }
+        if (auto r = roleFromExtras(ctx, ctx.docEntry("materials", pm.material),
+                                    "material " + std::to_string(pm.material))) {
+          obj.role = *r;
+        }
+        sidecar.apply(ctx.model.meshes[static_cast<std::size_t>(pm.mesh_index)].name, obj);
+        finishObject(ctx, pm, obj);
+        fit = finished.emplace(key, std::move(obj)).first;
       }
-      SceneObject obj;
-      obj.mesh = pm.mesh;
-      obj.material = mit->second;
+      SceneObject obj = fit->second;
       obj.model = inst.world;
-      const std::string alpha =
-          pm.material >= 0 ? ctx.model.materials[static_cast<std::size_t>(pm.material)].alphaMode
-                           : "OPAQUE";
-      obj.role = alpha == "BLEND" || alpha == "MASK" ? MeshRole::kHair : MeshRole::kSkin;
-      const std::string mesh_what = "mesh " + std::to_string(pm.mesh_index);
-      if (auto r = roleFromExtras(ctx, ctx.docEntry("meshes", pm.mesh_index), mesh_what)) {
-        obj.role = *r;
-      }
-      if (auto r = roleFromExtras(ctx, ctx.docEntry("materials", pm.material),
-                                  "material " + std::to_string(pm.material))) {
-        obj.role = *r;
-      }
-      sidecar.apply(ctx.model.meshes[static_cast<std::size_t>(pm.mesh_index)].name, obj);
-      finishObject(ctx, pm, obj);
       scene.objects.push_back(std::move(obj));
     }
   }
