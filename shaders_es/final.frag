@@ -53,7 +53,7 @@ uniform vec3 u_texture_stage_weight[MAX_TEXTURE_STAGES];
 // The shadow caster's specular: the per-pixel shadow instead of the light map's luminance.
 uniform bool u_specular_shadow_per_pixel;
 uniform float u_exposure;
-uniform bool u_preintegrated;      // skin with technique preintegrated
+uniform bool u_preintegrated;      // skin drawn without a light map, when a LUT is given
 uniform mediump sampler2D u_preintegrated_lut;  // u = N.L * 0.5 + 0.5, v = curvature
 uniform vec2 u_lut_curvature_range;             // 1/mm at v = 0 and v = 1
 uniform bool u_alpha_blend;        // hair: output the albedo's alpha for blending

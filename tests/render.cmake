@@ -11,3 +11,6 @@ skin_add_test(test_board_render GL SOURCES test_board_render.cpp LIBS skin_rende
 add_dependencies(test_board_render skinrender)
 skin_add_test(test_msaa GL SOURCES test_msaa.cpp LIBS skin_render skin_setup)
 skin_add_test(test_measurement_readback GL SOURCES test_measurement_readback.cpp LIBS skin_render)
+# Skin without UVs: pre-integrated beside texture-space skin, and the CLI on the Khronos samples.
+skin_add_test(test_no_uv_objects GL SOURCES test_no_uv_objects.cpp LIBS skin_render)
+add_dependencies(test_no_uv_objects skinrender)

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -700,13 +701,25 @@ TEST(BadInput, NonFiniteUvsAreErrorsWhateverThePolicy) {
   }
 }
 
-TEST(BadInput, SkinWithoutUvs) {
+// Skin without UVs is kept (the renderer draws it pre-integrated) with one warning; strict
+// refuses it in one line, as every load did before.
+TEST(BadInput, SkinWithoutUvsWarnsOrUnderStrictIsRefused) {
   GltfFile f;
   f.primitive({{"POSITION", f.floats({0, 0, 0, 0.1f, 0, 0, 0, 0.1f, 0}, "VEC3", 3)}});
-  EXPECT_MESSAGE([&] { loadText(f.gltfText()); }, "mesh 0 primitive 0 (skin)", "no TEXCOORD_0",
-                 "needs a UV unwrap");
+  const LoadResult r = loadText(f.gltfText());
+  ASSERT_EQ(r.scene.objects.size(), 1u);
+  EXPECT_EQ(r.scene.objects[0].role, MeshRole::kSkin);
+  EXPECT_TRUE(r.scene.objects[0].mesh->lightMapUv().empty());
+  ASSERT_EQ(r.warnings.size(), 1u);
+  EXPECT_EQ(r.warnings[0],
+            "gen.gltf: mesh 0 primitive 0 (skin): no TEXCOORD_0/TEXCOORD_1: no light-map "
+            "unwrap, drawn with the pre-integrated technique");
+  LoadOptions strict;
+  strict.strict = true;
+  EXPECT_MESSAGE([&] { loadText(f.gltfText(), strict); }, "mesh 0 primitive 0 (skin)",
+                 "no TEXCOORD_0", "needs a UV unwrap");
   f.doc["meshes"][0]["extras"] = {{"skin_role", "opaque"}};
-  EXPECT_EQ(loadText(f.gltfText()).scene.objects[0].role, MeshRole::kOpaque);
+  EXPECT_EQ(loadText(f.gltfText(), strict).scene.objects[0].role, MeshRole::kOpaque);
 }
 
 TEST(BadInput, MissingExternalImage) {
@@ -1026,12 +1039,24 @@ TEST_F(SharedAssets, TexturedSamplesLoad) {
   EXPECT_EQ(cube.scene.objects[0].mesh->tangents.size(), 36u);  // from the file
 }
 
-TEST_F(SharedAssets, UntexturedSamplesNeedTheOpaqueRole) {
+TEST_F(SharedAssets, UntexturedSamplesAreSkinWithAWarningOrUnderStrictNeedTheOpaqueRole) {
   TempDir dir;
+  LoadOptions strict;
+  strict.strict = true;
   for (const char* f : {"Box/glTF-Embedded/Box.gltf", "Triangle/glTF-Embedded/Triangle.gltf",
                         "SimpleSparseAccessor/glTF-Embedded/SimpleSparseAccessor.gltf"}) {
-    EXPECT_MESSAGE([&] { loadGltfScene(file(f)); }, f, "needs a UV unwrap");
-    const LoadResult r = loadGltfScene(file(f), opaque(dir));
+    const LoadResult skin = loadGltfScene(file(f));
+    EXPECT_EQ(skin.scene.objects[0].role, MeshRole::kSkin) << f;
+    EXPECT_EQ(std::count_if(skin.warnings.begin(), skin.warnings.end(),
+                            [](const std::string& w) {
+                              return w.find("no light-map unwrap") != std::string::npos;
+                            }),
+              1)
+        << f;
+    EXPECT_MESSAGE([&] { loadGltfScene(file(f), strict); }, f, "needs a UV unwrap");
+    LoadOptions opaque_strict = opaque(dir);
+    opaque_strict.strict = true;
+    const LoadResult r = loadGltfScene(file(f), opaque_strict);
     EXPECT_EQ(r.scene.objects[0].role, MeshRole::kOpaque) << f;
     EXPECT_EQ(r.scene.objects[0].mesh->normals.size(), r.scene.objects[0].mesh->vertexCount());
   }

@@ -67,6 +67,16 @@ void addSceneOptions(CLI::App& command, std::string* scene_path, std::string* si
       },
       "A folder besides the model's (and the side-car's) that its URIs and the side-car's "
       "paths may read (repeatable)");
+  // A loader default too, like the two above.
+  command.add_flag_callback(
+      "--strict",
+      [] {
+        LoadDefaults defaults = loadDefaults();
+        defaults.strict = true;
+        setLoadDefaults(defaults);
+      },
+      "Refuse a --scene skin mesh without UVs (exit 2) instead of drawing it pre-integrated "
+      "with a warning");
 }
 
 void addSizeOption(CLI::App& command, std::optional<ImageSize>* size,

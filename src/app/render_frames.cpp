@@ -8,6 +8,7 @@
 #include "gl/objects.hpp"
 #include "passes/blur_kernel.hpp"
 #include "platform/gpio/line_source.hpp"
+#include "scene/gltf_loader.hpp"
 
 namespace skin {
 namespace {
@@ -17,6 +18,24 @@ double median(std::vector<double> values) {
   std::sort(values.begin(), values.end());
   const std::size_t n = values.size();
   return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+nlohmann::json techniqueCountsJson(const TechniqueCounts& counts) {
+  return {{techniqueName(Technique::kTextureSpace), counts.texture_space},
+          {techniqueName(Technique::kPreintegrated), counts.preintegrated},
+          {techniqueName(Technique::kPlain), counts.plain}};
+}
+
+// Which technique drew each object (skin without UVs is pre-integrated under texture-space).
+nlohmann::json objectTechniquesJson(const std::vector<ObjectTechnique>& techniques) {
+  nlohmann::json objects = nlohmann::json::array();
+  for (const ObjectTechnique& t : techniques) {
+    objects.push_back({{"object", t.object},
+                       {"name", t.name},
+                       {"role", toString(t.role)},
+                       {"technique", techniqueName(t.technique)}});
+  }
+  return objects;
 }
 
 }  // namespace
@@ -32,8 +51,13 @@ RenderFrames::RenderFrames(const RenderOptions& options, const GlCapabilities& c
   renderer_ = std::make_unique<Renderer>(caps_, scene_, setup_.settings);
   placeCamera();
   for (const auto& w : renderer_->warnings()) std::cerr << "skinrender: warning: " << w << "\n";
-  std::cerr << "skinrender: light map " << renderer_->lightMapFormat().name << ", final image "
-            << renderer_->msaaSamples() << "x MSAA, plan " << renderer_->plan().describe() << "\n";
+  const TechniqueCounts& techniques = renderer_->techniqueCounts();
+  std::cerr << "skinrender: light map "
+            << (renderer_->plan().light_map_size > 0 ? renderer_->lightMapFormat().name : "none")
+            << ", final image " << renderer_->msaaSamples() << "x MSAA, objects "
+            << techniques.texture_space << " texture-space, " << techniques.preintegrated
+            << " preintegrated, " << techniques.plain << " plain, plan "
+            << renderer_->plan().describe() << "\n";
 }
 
 // Camera options orbit the head's centre; without them the scene's camera stays.
@@ -111,6 +135,7 @@ void RenderFrames::renderFrame(int frame) {
                            {"lightmap_reused", stats.light_map_reused},
                            {"frustum_culled", stats.frustum_culled},
                            {"texel_fraction", stats.texel_fraction},
+                           {"technique_counts", techniqueCountsJson(stats.techniques)},
                            {"equivalent_distance_m", stats.equivalent_distance_m},
                            {"passes", passes},
                            {"gpu_ms", stats.gpu_ms},
@@ -149,6 +174,8 @@ nlohmann::json RenderFrames::statsReport(const GlContext& context) const {
       {"chart_fill", r.chartFill() ? nlohmann::json(*r.chartFill()) : nlohmann::json(nullptr)},
       {"timing_method", r.timingMethod()},
       {"technique", techniqueName(settings.technique)},
+      {"objects", objectTechniquesJson(r.objectTechniques())},
+      {"technique_counts", techniqueCountsJson(r.techniqueCounts())},
       {"size", {settings.width, settings.height}},
       {"light_map_size", r.plan().light_map_size},
       {"blur_passes", r.plan().count(PassKind::kBlur)},

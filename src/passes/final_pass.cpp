@@ -184,7 +184,10 @@ void FinalPass::draw(const MeshDraw& d) const {
   setMeshUniforms(program_, d);
   program_.set("u_object_to_clip", d.object_to_clip);
   program_.set("u_use_light_map", d.use_light_map ? 1 : 0);
-  program_.set("u_preintegrated", preintegrated_ && d.role == MeshRole::kSkin ? 1 : 0);
+  // Skin drawn without a light map: all skin under technique preintegrated, and under
+  // texture_space the skin that has no unwrap.
+  program_.set("u_preintegrated",
+               preintegrated_ && d.role == MeshRole::kSkin && !d.use_light_map ? 1 : 0);
   const MaterialTextures& m = d.material;
   program_.set("u_base_color", m.base_color);
   program_.set("u_has_albedo", m.albedo ? 1 : 0);

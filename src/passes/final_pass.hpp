@@ -69,8 +69,9 @@ struct FinalInputs {
   glm::vec3 camera_position_head{0.0f};
   glm::vec3 background{0.02f, 0.02f, 0.025f};  // linear
   float exposure = 1.0f;
-  // Pre-integrated skin (technique preintegrated): skin draws look their diffuse up here by
-  // (N.L, curvature in 1/mm over [min, max]).
+  // Pre-integrated skin: skin draws without use_light_map (technique preintegrated, or skin
+  // without an unwrap under texture_space) look their diffuse up here by (N.L, curvature in
+  // 1/mm over [min, max]). Null: they get direct Lambert (technique plain).
   const Texture2D* preintegrated_lut = nullptr;
   glm::vec2 lut_curvature_range_per_mm{0.0f, 1.0f};
   bool diffuse_only = false;  // no specular (measurement: the diffuse model alone)

@@ -67,7 +67,8 @@ std::unique_ptr<GpuObject> uploadObject(const SceneObject& object,
   }
   gpu->material.occlusion_strength = m.occlusion_strength;
   gpu->material.alpha_cutoff = 0.0f;  // glTF OPAQUE ignores alpha; hair blends instead
-  if (kernel_size_map && m.kernel_size_map && object.role == MeshRole::kSkin) {
+  if (kernel_size_map && m.kernel_size_map && object.role == MeshRole::kSkin &&
+      hasLightMapUnwrap(object)) {
     gpu->kernel_size_map =
         uploadKernelSizeMap(*m.kernel_size_map, object.mesh->name + " kernel size");
   }

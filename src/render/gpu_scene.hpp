@@ -20,6 +20,12 @@ namespace skin {
 // surfaces must not shadow themselves (acne) where the depth bias alone is not enough.
 inline constexpr double kShadowNormalOffsetTexels = 1.5;
 
+// Whether the object's mesh has UVs the texture-space passes can rasterize it at (a light-map
+// unwrap).
+inline bool hasLightMapUnwrap(const SceneObject& object) {
+  return !object.mesh->lightMapUv().empty();
+}
+
 struct GpuObject {
   // Shared by every object instancing the same mesh data (SharedMesh::sharesDataWith).
   std::shared_ptr<const MeshBuffer> mesh;
@@ -42,13 +48,13 @@ struct DrawTransforms {
 
 class GpuScene {
  public:
-  // Uploads every object of `scene` in order; skin kernel-size maps only when
-  // `kernel_size_maps` (the texture-space technique is the only one that reads them).
+  // Uploads every object of `scene` in order; kernel-size maps only of skin with a light-map
+  // unwrap and only when `kernel_size_maps` (the texture-space passes alone read them).
   GpuScene(const Scene& scene, bool kernel_size_maps);
 
   std::size_t size() const { return objects_.size(); }
   const GpuObject& object(std::size_t index) const { return *objects_[index]; }
-  // The first skin object's kernel-size map (the blur reads one); null when there is none.
+  // The first unwrapped skin object's kernel-size map (the blur reads one); null when none.
   const Texture2D* kernelSizeMap() const { return kernel_size_map_; }
 
   // Object `index` drawn with `transforms`; `use_light_map` is honoured for skin only.

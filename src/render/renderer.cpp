@@ -18,11 +18,65 @@
 
 namespace skin {
 
+Technique objectTechnique(const SceneObject& object, Technique global) {
+  if (object.role != MeshRole::kSkin) return Technique::kPlain;
+  if (global == Technique::kTextureSpace && !hasLightMapUnwrap(object)) {
+    return Technique::kPreintegrated;
+  }
+  return global;
+}
+
+void TechniqueCounts::add(Technique technique) {
+  switch (technique) {
+    case Technique::kTextureSpace:
+      ++texture_space;
+      break;
+    case Technique::kPreintegrated:
+      ++preintegrated;
+      break;
+    case Technique::kPlain:
+      ++plain;
+      break;
+  }
+}
+
+namespace {
+
+std::vector<ObjectTechnique> objectTechniquesOf(const Scene& scene, Technique global) {
+  std::vector<ObjectTechnique> techniques;
+  for (std::size_t o = 0; o < scene.objects.size(); ++o) {
+    const SceneObject& object = scene.objects[o];
+    techniques.push_back({o, object.mesh->name, object.role, objectTechnique(object, global)});
+  }
+  return techniques;
+}
+
+TechniqueCounts countTechniques(const std::vector<ObjectTechnique>& techniques) {
+  TechniqueCounts counts;
+  for (const ObjectTechnique& t : techniques) counts.add(t.technique);
+  return counts;
+}
+
+// The plan counts as skin only what the texture-space passes draw. Skin drawn pre-integrated
+// is shaded in the final pass like the eyes, with the shadow map: under texture_space, skin
+// without an unwrap needs the shadow map on every frame (reused far frames included) and,
+// alone, no light map at all; under preintegrated, a scene of skin alone still gets its
+// shadow map.
+SceneSummary summaryFor(const Scene& scene, const TechniqueCounts& techniques) {
+  SceneSummary summary = summarizeScene(scene);
+  summary.skin_objects = techniques.texture_space;
+  return summary;
+}
+
+}  // namespace
+
 Renderer::Renderer(const GlCapabilities& caps, const Scene& scene, const RenderSettings& settings)
     : caps_(caps),
       settings_(settings),
       scene_(scene),
-      summary_(summarizeScene(scene)),
+      object_techniques_(objectTechniquesOf(scene, settings.technique)),
+      technique_counts_(countTechniques(object_techniques_)),
+      summary_(summaryFor(scene, technique_counts_)),
       // Targets and passes for the most this scene and these settings can ask of a frame; the
       // per-frame plans (culling, LOD, reuse) only ever leave work out.
       plan_(planResources(summary_, settings)),
@@ -47,7 +101,8 @@ Renderer::Renderer(const GlCapabilities& caps, const Scene& scene, const RenderS
   head_radius_ = head.radius_m;
 
   final_pass_ = std::make_unique<FinalPass>();
-  if (settings.technique == Technique::kPreintegrated) {
+  // Also under texture_space when some skin has no unwrap (objectTechnique()).
+  if (settings.technique == Technique::kPreintegrated || technique_counts_.preintegrated > 0) {
     // Built at start-up from the same six Gaussians the blur is fitted to.
     PreintegratedLutOptions lut_options;
     lut_options.profile = settings.preintegrated_profile;
@@ -65,7 +120,8 @@ Renderer::Renderer(const GlCapabilities& caps, const Scene& scene, const RenderS
   never_culled_triangles_.resize(scene_.objects.size());
   for (std::size_t o = 0; o < scene_.objects.size(); ++o) {
     const SceneObject& object = scene_.objects[o];
-    if (!settings_.cull || object.role != MeshRole::kSkin || !object.material.kernel_size_map) {
+    if (!settings_.cull || object_techniques_[o].technique != Technique::kTextureSpace ||
+        !object.material.kernel_size_map) {
       continue;  // only the cull mask and its texel-fraction estimate use them
     }
     thin_vertices_[o] = thinVertices(object.mesh, &*object.material.kernel_size_map);
@@ -80,7 +136,7 @@ Renderer::Renderer(const GlCapabilities& caps, const Scene& scene, const RenderS
   }
   // The skin's chart triangles, for the per-frame texel-fraction estimate.
   for (std::size_t o = 0; o < scene.objects.size(); ++o) {
-    if (scene.objects[o].role == MeshRole::kSkin) {
+    if (object_techniques_[o].technique == Technique::kTextureSpace) {
       texel_fraction_.addMesh(scene.objects[o].mesh, o, thin_vertices_[o]);
     }
   }
@@ -233,10 +289,12 @@ void Renderer::prepareDraws() {
   hair_draws_.clear();
   skin_objects_.clear();
   for (std::size_t index = 0; index < gpu_scene_.size(); ++index) {
-    const MeshDraw draw = gpu_scene_.draw(index, transforms, plan_.light_map_size > 0);
+    const bool texture_space = object_techniques_[index].technique == Technique::kTextureSpace;
+    const MeshDraw draw =
+        gpu_scene_.draw(index, transforms, texture_space && plan_.light_map_size > 0);
     all_draws_.push_back(draw);
     placements_.push_back({draw.object_to_head, draw.normal_matrix});
-    if (draw.role == MeshRole::kSkin) {
+    if (texture_space) {
       skin_draws_.push_back(draw);
       if (index < never_culled_triangles_.size()) {
         skin_draws_.back().never_culled_triangles = &never_culled_triangles_[index];
@@ -281,6 +339,7 @@ FrameStats Renderer::renderFrame(StageSink* stages) {
   stats.lod = plan_.lod;
   stats.light_map_reused = plan_.light_map_reused;
   stats.frustum_culled = plan_.frustum_culled;
+  stats.techniques = technique_counts_;
   const bool refresh = plan_.has(PassKind::kIrradiance);
   // A refresh that leads into reuse must be complete: far frames may later be seen from any
   // side, so the first far frame refreshes without culling.

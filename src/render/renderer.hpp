@@ -1,6 +1,7 @@
 // Runs frame plans: owns the scene's GPU resources, the render targets and the passes.
 #pragma once
 
+#include <cstddef>
 #include <memory>
 #include <optional>
 #include <string>
@@ -31,6 +32,27 @@ class FinalPass;
 struct FinalInputs;
 class TextureViewPass;
 
+// The technique one scene object is drawn with. Under texture_space, skin with a light-map
+// unwrap gets the texture-space passes and skin without one (a glTF mesh with no UVs) the
+// pre-integrated LUT, which needs no light map; under plain and preintegrated all skin gets the
+// global technique. Hair and opaque parts (eyes, teeth) are direct Lambert: plain.
+Technique objectTechnique(const SceneObject& object, Technique global);
+
+struct ObjectTechnique {
+  std::size_t object = 0;  // index into the scene's objects
+  std::string name;        // the object's mesh name
+  MeshRole role = MeshRole::kSkin;
+  Technique technique = Technique::kTextureSpace;
+};
+
+// How many objects each technique drew.
+struct TechniqueCounts {
+  int texture_space = 0;
+  int preintegrated = 0;
+  int plain = 0;
+  void add(Technique technique);
+};
+
 struct FrameStats {
   int frame = 0;
   std::vector<PassTiming> passes;  // in execution order
@@ -44,6 +66,7 @@ struct FrameStats {
   // facing and UV areas; cullMaskCoverage() reads the real mask back.
   double texel_fraction = 1.0;
   double equivalent_distance_m = 0.0;
+  TechniqueCounts techniques;  // per object: Renderer::objectTechniques()
 };
 
 class Renderer {
@@ -109,6 +132,9 @@ class Renderer {
   const std::vector<BlurPassKernel>& blurKernels() const { return kernels_; }
   std::size_t renderTargetBytes() const;
   const std::vector<std::string>& warnings() const { return warnings_; }
+  // Which technique each scene object is drawn with (objectTechnique()), in scene order.
+  const std::vector<ObjectTechnique>& objectTechniques() const { return object_techniques_; }
+  const TechniqueCounts& techniqueCounts() const { return technique_counts_; }
   // Samples per pixel the final pass draws with, as the driver allocated them (1: no MSAA,
   // asked for or fallen back to; warnings() then says why).
   int msaaSamples() const { return final_multisample_ ? final_multisample_.samples() : 1; }
@@ -164,6 +190,8 @@ class Renderer {
   GlCapabilities caps_;
   RenderSettings settings_;
   Scene scene_;
+  std::vector<ObjectTechnique> object_techniques_;  // before summary_, which counts them
+  TechniqueCounts technique_counts_;
   SceneSummary summary_;
   FramePlan plan_;
   PassTimer timer_;  // built before the scene upload, as it always was: it runs a warm-up query
@@ -180,6 +208,8 @@ class Renderer {
 
   std::vector<MeshDraw> all_draws_;
   std::vector<MeshPlacement> placements_;  // of all_draws_, for the CPU culling estimates
+  // The draws the texture-space passes rasterize: skin with a light-map unwrap, under
+  // texture_space (objectTechnique()).
   std::vector<MeshDraw> skin_draws_;
   std::vector<std::size_t> skin_objects_;               // scene object of each skin draw
   std::vector<TriangleSubset> facing_triangles_;        // per skin draw, refilled on culled frames

@@ -181,10 +181,11 @@ Renderer::StretchReadback Renderer::stretchMapDecoded() const {
 
 std::vector<float> Renderer::kernelMultiplierPerTexel() const {
   if (plan_.light_map_size == 0 || !gpu_scene_.kernelSizeMap()) return {};
-  // The map the GPU uploaded: the first skin object's (GpuScene picks the same one).
+  // The map the GPU uploaded: the first unwrapped skin object's (GpuScene picks the same one).
   const Image* map = nullptr;
   for (const SceneObject& object : scene_.objects) {
-    if (object.role == MeshRole::kSkin && object.material.kernel_size_map) {
+    if (object.role == MeshRole::kSkin && hasLightMapUnwrap(object) &&
+        object.material.kernel_size_map) {
       map = &*object.material.kernel_size_map;
       break;
     }

@@ -37,7 +37,9 @@
 //
 // Geometry: TRIANGLES only (other modes are skipped with a warning; an error when nothing
 // is left). Zero-area triangles are dropped with a warning; an error when a primitive has
-// only those. A skin mesh needs a light-map unwrap (TEXCOORD_1, else TEXCOORD_0), finite.
+// only those. A skin mesh's light-map unwrap is TEXCOORD_1, else TEXCOORD_0, and must be
+// finite. A skin mesh with neither is kept with a warning (the renderer draws it with the
+// pre-integrated technique, which needs no light map), unless LoadOptions::strict refuses it.
 // Missing normals are computed (angle-weighted); missing tangents are computed when the
 // material has a normal map (Lengyel, see mesh_tools.hpp).
 //
@@ -109,6 +111,7 @@ enum class UnitPolicy { kRescale, kReject, kKeep };
 struct LoadDefaults {
   std::size_t memory_budget_bytes = 0;  // 0: a quarter of MemTotal (see "Memory budget")
   std::vector<std::string> asset_roots;
+  bool strict = false;  // --strict
 };
 void setLoadDefaults(LoadDefaults defaults);
 const LoadDefaults& loadDefaults();
@@ -141,6 +144,9 @@ struct LoadOptions {
   std::size_t max_scene_objects = 10'000;  // instances × triangle primitives
   // Folders besides the model's (and the side-car's) that URIs and side-car paths may reach.
   std::vector<std::string> asset_roots = loadDefaults().asset_roots;
+  // Refuse what the loader would otherwise accept with a warning and draw another way: a skin
+  // mesh without a light-map unwrap (see "Geometry" above).
+  bool strict = loadDefaults().strict;
 };
 
 struct LoadResult {

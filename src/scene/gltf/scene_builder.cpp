@@ -173,9 +173,15 @@ void finishObject(LoadContext& ctx, const PrimitiveMesh& pm, SceneObject& obj) {
   if (obj.role == MeshRole::kSkin) {
     const int set = m.uv1.empty() ? 0 : 1;
     if (m.lightMapUv().empty()) {
-      ctx.fail(where +
-               " (skin): no TEXCOORD_0: texture-space rendering needs a UV unwrap (mark "
-               "it \"opaque\" with extras skin_role or the side-car if it is not skin)");
+      // Pre-integrated skin needs no light map, so only --strict (LoadOptions::strict) refuses.
+      if (ctx.options.strict) {
+        ctx.fail(where +
+                 " (skin): no TEXCOORD_0: texture-space rendering needs a UV unwrap (mark "
+                 "it \"opaque\" with extras skin_role or the side-car if it is not skin)");
+      }
+      ctx.warn(where +
+               " (skin): no TEXCOORD_0/TEXCOORD_1: no light-map unwrap, drawn with the "
+               "pre-integrated technique");
     }
     if (ctx.options.light_map_uvs == LightMapUvPolicy::kRemap &&
         firstUvOutsideUnitSquare(m.lightMapUv())) {
