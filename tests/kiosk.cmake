@@ -29,3 +29,13 @@ if(SKIN_SANITIZE)
                          PASS_REGULAR_EXPRESSION "${expected}")
   endforeach()
 endif()
+
+# The kiosk shows the user's glTF head: scene, sidecar and asset_roots from a board file
+# (relative to it), --scene/--sidecar winning over them, --size, and SIGHUP reloading a changed
+# scene while a broken one leaves the old scene on screen (GL).
+skin_add_test(test_kiosk_scene GL SOURCES test_kiosk_scene.cpp LIBS skin_kiosk)
+# `skinrender kiosk` as a child process: a bad scene is one line and exit 2 before any context,
+# a board file naming a scene from the systemd unit's command line, and issue 16's command on
+# the scanned head of ../shared/assets (about 25 s on llvmpipe).
+skin_add_test(test_kiosk_cli SOURCES test_kiosk_cli.cpp LIBS skin_scene skin_base)
+add_dependencies(test_kiosk_cli skinrender)

@@ -699,5 +699,100 @@ TEST(FitToLimits, MsaaIsLoweredToWhatTheColourFormatTakes) {
   EXPECT_EQ(b.msaa_samples, 16);
 }
 
+// --- The scene a kiosk shows: scene, sidecar, asset_roots -----------------------------------
+
+TEST(ShippedBoards, NameNoScene) {
+  for (const BoardConfig& b : shippedBoards()) {
+    SCOPED_TRACE(b.source);
+    EXPECT_EQ(b.scene.path, "");
+    EXPECT_EQ(b.scene.sidecar, "");
+    EXPECT_TRUE(b.scene.asset_roots.empty());
+  }
+}
+
+TEST_F(BoardFile, ScenePathsAreRelativeToTheBoardFilesFolder) {
+  Json j = genericMesa();
+  j["scene"] = "heads/visitor.glb";
+  j["sidecar"] = "../maps/visitor.skin.json";
+  j["asset_roots"] = {"maps", "/srv/shared/textures"};
+  std::filesystem::create_directories(dir_ / "etc");
+  write("etc/board.json", j.dump(2));
+  const BoardConfig b = loadBoardConfig(path("etc/board.json"));
+  EXPECT_EQ(b.scene.path, (dir_ / "etc/heads/visitor.glb").string());
+  EXPECT_EQ(b.scene.sidecar, (dir_ / "maps/visitor.skin.json").string());
+  EXPECT_EQ(b.scene.asset_roots,
+            (std::vector<std::string>{(dir_ / "etc/maps").string(), "/srv/shared/textures"}));
+}
+
+TEST_F(BoardFile, RelativeBoardPathStillGivesAbsoluteScenePaths) {
+  Json j = genericMesa();
+  j["scene"] = "head.glb";
+  write("board.json", j.dump(2));
+  const std::filesystem::path before = std::filesystem::current_path();
+  std::filesystem::current_path(dir_);
+  const BoardConfig b = loadBoardConfig("board.json");
+  std::filesystem::current_path(before);
+  // The kiosk may change folder later (the systemd unit runs in /): the path must not depend
+  // on it.
+  EXPECT_EQ(b.scene.path, (dir_ / "head.glb").string());
+}
+
+TEST_F(BoardFile, BuiltinSceneNamesAreNotPaths) {
+  Json j = genericMesa();
+  j["scene"] = "builtin:slab";
+  write("board.json", j.dump(2));
+  EXPECT_EQ(loadBoardConfig(path("board.json")).scene.path, "builtin:slab");
+}
+
+TEST(BoardScene, ParsedTextKeepsPathsAsWritten) {
+  Json j = genericMesa();
+  j["scene"] = "heads/visitor.glb";
+  const BoardConfig b = parseBoardConfig(j.dump(2), "board.json");
+  EXPECT_EQ(b.scene.path, "heads/visitor.glb");
+  EXPECT_EQ(b.scene.sidecar, "");
+}
+
+TEST(BoardScene, WrongTypesAreRefusedByKey) {
+  Json j = genericMesa();
+  j["scene"] = 3;
+  EXPECT_EQ(errorOf(j, "b.json"), "b.json: scene: expected a string, got a number 3");
+  j = genericMesa();
+  j["scene"] = "";
+  EXPECT_EQ(errorOf(j, "b.json"), "b.json: scene: path is empty");
+  j = genericMesa();
+  j["scene"] = "a.glb";
+  j["asset_roots"] = "maps";
+  EXPECT_EQ(errorOf(j, "b.json"),
+            "b.json: asset_roots: expected an array of strings, got a string");
+  j["asset_roots"] = {"maps", false};
+  EXPECT_EQ(errorOf(j, "b.json"), "b.json: asset_roots[1]: expected a string, got a boolean false");
+  j["asset_roots"] = {"maps", ""};
+  EXPECT_EQ(errorOf(j, "b.json"), "b.json: asset_roots[1]: path is empty");
+}
+
+TEST(BoardScene, SidecarNeedsAScene) {
+  Json j = genericMesa();
+  j["sidecar"] = "visitor.skin.json";
+  EXPECT_EQ(errorOf(j, "b.json"),
+            "b.json: sidecar: given without scene (a side-car describes the scene's file)");
+}
+
+TEST(BoardScene, AtMostSixteenAssetRoots) {
+  Json j = genericMesa();
+  j["scene"] = "a.glb";
+  j["asset_roots"] = Json::array();
+  for (std::size_t i = 0; i < kMaxBoardAssetRoots; ++i) j["asset_roots"].push_back("r");
+  EXPECT_EQ(errorOf(j, "b.json"), "(no error)");
+  j["asset_roots"].push_back("r");
+  EXPECT_EQ(errorOf(j, "b.json"), "b.json: asset_roots: 17 folders, over the limit of 16");
+}
+
+TEST(BoardScene, UnknownKeysNextToThemAreStillRefused) {
+  Json j = genericMesa();
+  j["scene"] = "a.glb";
+  j["scenes"] = "b.glb";
+  EXPECT_NE(errorOf(j, "b.json").find("scenes"), std::string::npos) << errorOf(j, "b.json");
+}
+
 }  // namespace
 }  // namespace skin

@@ -130,6 +130,7 @@ TEST(KioskErrorLog, KindsHaveTheStatsFilesNames) {
   EXPECT_STREQ(kioskErrorKindName(KioskErrorKind::kDump), "dump");
   EXPECT_STREQ(kioskErrorKindName(KioskErrorKind::kReload), "reload");
   EXPECT_STREQ(kioskErrorKindName(KioskErrorKind::kOther), "other");
+  EXPECT_STREQ(kioskErrorKindName(KioskErrorKind::kScene), "scene");
 }
 
 // --- Dumps on a disk that fills up (no GL) ----------------------------------------------------

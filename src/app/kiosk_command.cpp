@@ -21,6 +21,12 @@ void addKioskOptions(CLI::App& command, KioskOptions* o) {
                   "mode)")
       ->default_str("headless");
   addPlatformOption(command, &o->platform);
+  // Over the board file's scene, sidecar and asset_roots (board_configs/README.md); the
+  // --asset-root folders add to the board's.
+  addSceneOptions(command, &o->scene_path, &o->sidecar);
+  addSizeOption(command, &o->size,
+                "headless: the board's output size (generic-mesa: 800x480); --output kms: the "
+                "display mode's size, and --size is refused");
   addMsaaOption(command, &o->msaa_samples);
   command
       .add_option_function<std::vector<std::string>>(
@@ -87,7 +93,9 @@ int runKioskCommand(const KioskOptions& options) {
   hooks.stop = &kioskSignals().stop;
   hooks.reload = &kioskSignals().reload;
   KioskReport report;
-  return runKioskLoop(options, hooks, &report);
+  // The loop answers its own errors; what could still escape it becomes one line, not
+  // std::terminate.
+  return reportFailures([&] { return runKioskLoop(options, hooks, &report); });
 }
 
 }  // namespace skin

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
 #include <regex>
 #include <sstream>
 
@@ -194,6 +195,36 @@ QualitySwitchWiring readSwitch(const SchemaReader& r, const Json& j, const std::
   return w;
 }
 
+// A path key that is present must name something: "" would silently mean the built-in head.
+std::string getPathOr(const SchemaReader& r, const Json& j, const std::string& path,
+                      const std::string& key) {
+  const std::string value = r.getStringOr(j, path, key, "");
+  if (j.contains(key) && value.empty()) r.fail(SchemaReader::joinPath(path, key), "path is empty");
+  return value;
+}
+
+BoardScene readScene(const SchemaReader& r, const Json& root) {
+  BoardScene scene;
+  scene.path = getPathOr(r, root, "", "scene");
+  scene.sidecar = getPathOr(r, root, "", "sidecar");
+  if (!scene.sidecar.empty() && scene.path.empty()) {
+    r.fail("sidecar", "given without scene (a side-car describes the scene's file)");
+  }
+  // The length first: the entries of an over-long array are not worth checking one by one.
+  const auto roots = root.find("asset_roots");
+  if (roots != root.end() && roots->is_array() && roots->size() > kMaxBoardAssetRoots) {
+    r.fail("asset_roots", std::to_string(roots->size()) + " folders, over the limit of " +
+                              std::to_string(kMaxBoardAssetRoots));
+  }
+  scene.asset_roots = r.getStringList(root, "", "asset_roots", false);
+  for (std::size_t i = 0; i < scene.asset_roots.size(); ++i) {
+    if (scene.asset_roots[i].empty()) {
+      r.fail("asset_roots[" + std::to_string(i) + "]", "path is empty");
+    }
+  }
+  return scene;
+}
+
 }  // namespace
 
 const QualityPreset& BoardConfig::preset(const std::string& preset_name) const {
@@ -214,10 +245,10 @@ BoardConfig parseBoardConfig(const std::string& json_text, const std::string& so
   const SchemaReader r(source_name);
   const Json root = parseRejectingDuplicates(json_text, r, kMaxBoardJsonDepth);
   r.requireObject(root, "");
-  r.checkKeys(
-      root, "",
-      {"name", "description", "egl_platform", "output", "light_map_format", "max_light_map_size",
-       "target_fps", "msaa_samples", "presets", "default_preset", "quality_switch", "provenance"});
+  r.checkKeys(root, "",
+              {"name", "description", "egl_platform", "output", "light_map_format",
+               "max_light_map_size", "target_fps", "msaa_samples", "presets", "default_preset",
+               "quality_switch", "provenance", "scene", "sidecar", "asset_roots"});
 
   BoardConfig b;
   b.source = source_name;
@@ -286,6 +317,7 @@ BoardConfig parseBoardConfig(const std::string& json_text, const std::string& so
   b.provenance.estimated = r.getStringList(prov, "provenance", "estimated", false);
   b.provenance.sources = r.getStringList(prov, "provenance", "sources", false);
   b.provenance.notes = r.getStringOr(prov, "provenance", "notes", "");
+  b.scene = readScene(r, root);
   const std::pair<const char*, const std::vector<std::string>*> lists[] = {
       {"verified", &b.provenance.verified},
       {"datasheet", &b.provenance.datasheet},
@@ -379,8 +411,31 @@ std::string readBoardFile(const std::string& path) {
 
 }  // namespace
 
+namespace {
+
+// Relative to the board file's folder, so a board works from whatever folder the kiosk is
+// started in (the systemd unit's is /).
+std::string besideBoard(const std::string& board_path, const std::string& path) {
+  if (path.empty()) return path;
+  const std::filesystem::path p(path);
+  if (p.is_absolute()) return path;
+  std::error_code ignored;
+  const std::filesystem::path folder =
+      std::filesystem::absolute(std::filesystem::path(board_path), ignored).parent_path();
+  return (folder / p).lexically_normal().string();
+}
+
+}  // namespace
+
 BoardConfig loadBoardConfig(const std::string& path) {
-  return parseBoardConfig(readBoardFile(path), path);
+  BoardConfig board = parseBoardConfig(readBoardFile(path), path);
+  // "builtin:" names a scene made in code, not a file.
+  if (board.scene.path.rfind("builtin:", 0) != 0) {
+    board.scene.path = besideBoard(path, board.scene.path);
+  }
+  board.scene.sidecar = besideBoard(path, board.scene.sidecar);
+  for (std::string& root : board.scene.asset_roots) root = besideBoard(path, root);
+  return board;
 }
 
 void applyBoard(const BoardConfig& board, RenderSettings* settings) {

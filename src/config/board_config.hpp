@@ -73,6 +73,17 @@ struct ConfigProvenance {
   std::string notes;
 };
 
+// What a kiosk shows instead of the built-in head (the optional keys scene, sidecar and
+// asset_roots). In a board read from a file (loadBoardConfig) relative paths are already joined
+// to the folder of the board file's path as given (not its symlink target); a parsed text keeps
+// them as written. Shipped boards name no scene.
+inline constexpr std::size_t kMaxBoardAssetRoots = 16;
+struct BoardScene {
+  std::string path;                      // "" = the built-in head; "builtin:..." is not a path
+  std::string sidecar;                   // "" = the loader looks next to the scene
+  std::vector<std::string> asset_roots;  // added to the loader's, as --asset-root adds them
+};
+
 struct BoardConfig {
   std::string source;  // the file (or "board_configs/<name>.json (built in)") it came from
   std::string name;
@@ -88,6 +99,7 @@ struct BoardConfig {
   std::string default_preset;
   QualitySwitchWiring quality_switch;
   ConfigProvenance provenance;
+  BoardScene scene;
 
   // The named preset; throws ConfigError naming the board and the presets it has.
   const QualityPreset& preset(const std::string& preset_name) const;
@@ -103,6 +115,7 @@ inline constexpr int kMaxBoardJsonDepth = 32;  // arrays and objects inside one 
 BoardConfig parseBoardConfig(const std::string& json_text, const std::string& source_name);
 // Resolves symlinks, then reads only a regular file (a FIFO, device, directory or socket is
 // refused by kind, and nothing blocks) of at most kMaxBoardFileBytes, also while it is read.
+// The scene's relative paths are joined to the folder of `path` (see BoardScene).
 BoardConfig loadBoardConfig(const std::string& path);
 
 // Board-wide values (output size, light-map format) and then the preset's values.

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <new>
@@ -24,6 +25,7 @@
 #include "kiosk/kiosk_pose_script.hpp"
 #include "kiosk/kiosk_stats.hpp"
 #include "render/camera_rig.hpp"
+#include "scene/gltf_loader.hpp"
 #include "scene/input_error.hpp"
 #include "setup/bad_option.hpp"
 #include "setup/quality_selection.hpp"
@@ -35,14 +37,92 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 RenderSettings settingsFor(const BoardConfig& board, const std::string& preset,
-                           const KioskDisplay& display, std::optional<int> msaa_samples) {
+                           const KioskDisplay& display, const KioskOptions& options) {
   SettingsOverrides overrides;
-  overrides.msaa_samples = msaa_samples;
-  if (display.width() > 0) {  // on a screen, frames are the mode's size
+  overrides.msaa_samples = options.msaa_samples;
+  overrides.size = options.size;  // headless only: prepare() refuses --size with kms
+  if (display.width() > 0) {      // on a screen, frames are the mode's size
     overrides.size = ImageSize{display.width(), display.height()};
   }
   return resolveRenderSettings(board, preset, overrides);
 }
+
+// What stat() says of a file: a deployment tool that renames a new file into place gives it a
+// new inode, an editor that rewrites it in place a new mtime or size.
+struct FileIdentity {
+  bool exists = false;
+  dev_t device = 0;
+  ino_t inode = 0;
+  off_t size_bytes = 0;
+  std::int64_t mtime_ns = 0;
+  bool operator==(const FileIdentity& o) const {
+    return exists == o.exists && device == o.device && inode == o.inode &&
+           size_bytes == o.size_bytes && mtime_ns == o.mtime_ns;
+  }
+};
+
+FileIdentity identityOf(const std::string& path) {
+  FileIdentity id;
+  struct stat info {};
+  if (::stat(path.c_str(), &info) != 0) return id;
+  id.exists = true;
+  id.device = info.st_dev;
+  id.inode = info.st_ino;
+  id.size_bytes = info.st_size;
+  id.mtime_ns =
+      static_cast<std::int64_t>(info.st_mtim.tv_sec) * 1'000'000'000 + info.st_mtim.tv_nsec;
+  return id;
+}
+
+// Which scene the kiosk shows, and its files as they were when it was read: a SIGHUP loads the
+// scene again only when one of these changed.
+struct SceneSource {
+  std::string path;                      // "" = the built-in head
+  std::string sidecar;                   // "" = the loader looks next to the scene
+  std::vector<std::string> asset_roots;  // the board's, added to --asset-root's
+  std::vector<FileIdentity> files;       // the scene and the side-car(s) the loader may read
+  std::string board_source;              // for messages, not compared
+
+  bool sameAs(const SceneSource& o) const {
+    return path == o.path && sidecar == o.sidecar && asset_roots == o.asset_roots &&
+           files == o.files;
+  }
+  std::string describe() const { return path.empty() ? "the built-in head" : path; }
+};
+
+// The files a load of `path` reads that a person edits: the scene and its side-car, given or
+// where the loader looks for one (gltf_loader.hpp). Its buffers and images are not watched:
+// touching the scene file reloads them too.
+std::vector<FileIdentity> sceneFileIdentities(const std::string& path, const std::string& sidecar) {
+  if (path.empty() || path.rfind("builtin:", 0) == 0) return {};
+  std::vector<FileIdentity> ids = {identityOf(path)};
+  if (!sidecar.empty()) {
+    ids.push_back(identityOf(sidecar));
+  } else {
+    const std::filesystem::path p(path);
+    ids.push_back(identityOf(path + ".skin.json"));
+    ids.push_back(identityOf((p.parent_path() / p.stem()).string() + ".skin.json"));
+  }
+  return ids;
+}
+
+// The board's asset_roots join the command line's --asset-root for one load, exactly as if they
+// had been given there: the loader takes them from its process-wide defaults.
+class BoardAssetRootsForOneLoad {
+ public:
+  explicit BoardAssetRootsForOneLoad(const std::vector<std::string>& roots)
+      : saved_(loadDefaults()) {
+    LoadDefaults with = saved_;
+    with.asset_roots.insert(with.asset_roots.end(), roots.begin(), roots.end());
+    setLoadDefaults(with);
+  }
+  ~BoardAssetRootsForOneLoad() { setLoadDefaults(saved_); }
+  BoardAssetRootsForOneLoad(const BoardAssetRootsForOneLoad&) = delete;
+  BoardAssetRootsForOneLoad& operator=(const BoardAssetRootsForOneLoad&) = delete;
+
+ private:
+  LoadDefaults saved_;
+};
 
 std::string fixed(double value, int digits) {
   std::ostringstream out;
@@ -70,6 +150,9 @@ class KioskLoop {
       log(std::string("skinrender: ") + e.what());
       return 2;
     } catch (const ConfigError& e) {
+      log(std::string("skinrender: ") + e.what());
+      return 2;
+    } catch (const InputError& e) {  // the scene, loaded before any context or display opens
       log(std::string("skinrender: ") + e.what());
       return 2;
     } catch (const KmsMasterError& e) {
@@ -106,6 +189,15 @@ class KioskLoop {
     if (!parseOutputChoice(o_.output, &output_, &error)) throw BadOption(error);
     output_.kms_spec.display_timeout_s = o_.display_timeout_s;
     board_ = loadBoard(o_.board, qualityRequest());
+    if (o_.size && output_.kms) {
+      throw BadOption(
+          "--size: with --output kms the frames are the display mode's size (choose "
+          "it as kms:CONNECTOR@WxH)");
+    }
+    // Before any context or display: a bad scene is one line and exit code 2.
+    scene_source_ = sceneSourceFor(board_);
+    scene_ = loadScene(scene_source_);
+    pickKeyLight();
     if (!o_.pose_script.empty()) {
       try {
         poses_ = loadPoseScript(o_.pose_script);
@@ -124,7 +216,14 @@ class KioskLoop {
       }
       dumper_ = std::make_unique<FrameDumper>(o_.dump_dir, o_.keep, h_.dump_write);
     }
-    scene_ = makeDefaultHeadScene(o_.head);
+    period_ = framePeriod();
+    openSwitch(switchSourceFor(board_));
+  }
+
+  QualityRequest qualityRequest() const { return {o_.quality, o_.gpio_script}; }
+
+  // The motion turns the shadow caster, else the first light.
+  void pickKeyLight() {
     key_light_ = 0;
     for (std::size_t i = 0; i < scene_.lights.size(); ++i) {
       if (scene_.lights[i].casts_shadow) {
@@ -132,11 +231,42 @@ class KioskLoop {
         break;
       }
     }
-    period_ = framePeriod();
-    openSwitch(switchSourceFor(board_));
   }
 
-  QualityRequest qualityRequest() const { return {o_.quality, o_.gpio_script}; }
+  // --scene (with its --sidecar) wins over the board's scene; --sidecar alone goes with the
+  // board's scene. The board's asset_roots count whichever scene it is.
+  SceneSource sceneSourceFor(const BoardConfig& board) const {
+    SceneSource source;
+    source.board_source = board.source;
+    if (!o_.scene_path.empty()) {
+      source.path = o_.scene_path;
+      source.sidecar = o_.sidecar;
+    } else {
+      source.path = board.scene.path;
+      source.sidecar = o_.sidecar.empty() ? board.scene.sidecar : o_.sidecar;
+    }
+    source.asset_roots = board.scene.asset_roots;
+    source.files = sceneFileIdentities(source.path, source.sidecar);
+    return source;
+  }
+
+  // The same load as `render --scene` (loadSceneOrDefault); throws InputError in one line.
+  Scene loadScene(const SceneSource& source) const {
+    if (source.path.empty()) {
+      if (!source.sidecar.empty()) {
+        throw InputError("--sidecar " + source.sidecar +
+                         ": needs --scene or a board file that names a scene");
+      }
+      return makeDefaultHeadScene(o_.head);
+    }
+    for (const std::string& root : source.asset_roots) {
+      if (!std::filesystem::is_directory(root)) {
+        throw InputError(source.board_source + ": asset_roots: '" + root + "' is not a folder");
+      }
+    }
+    const BoardAssetRootsForOneLoad roots(source.asset_roots);
+    return loadSceneOrDefault(source.path, source.sidecar);
+  }
 
   // Throws before the switch in use is touched, so a refused reload keeps it.
   std::unique_ptr<GpioLineSource> switchSourceFor(const BoardConfig& board) {
@@ -178,7 +308,8 @@ class KioskLoop {
     if (first) {
       log("skinrender: kiosk board " + board_.name + ", preset " + preset_ + ", " +
           std::to_string(width_) + "x" + std::to_string(height_) + ", target " +
-          std::to_string(board_.target_fps) + " fps, output " + o_.output);
+          std::to_string(board_.target_fps) + " fps, output " + o_.output + ", scene " +
+          scene_source_.describe());
     }
   }
 
@@ -190,7 +321,7 @@ class KioskLoop {
 
   void buildRenderer() {
     gpu_.renderer.reset();  // the old preset's targets go before the new ones exist
-    RenderSettings settings = settingsFor(fitted_, preset_, *gpu_.display, o_.msaa_samples);
+    RenderSettings settings = settingsFor(fitted_, preset_, *gpu_.display, o_);
     for (const auto& w : fitSettingsToContext(&settings, gpu_.caps)) warn(w);
     width_ = settings.width;
     height_ = settings.height;
@@ -312,6 +443,110 @@ class KioskLoop {
     return std::nullopt;
   }
 
+  struct FreshScene {
+    Scene scene;
+    SceneSource source;
+  };
+
+  // SIGHUP, the scene: loaded whole, only when its path or one of its files changed, before the
+  // scene in use is touched. Never throws; a scene that fails to load leaves the one in use, and
+  // the next SIGHUP tries again (a person fixes the file and signals again).
+  std::optional<FreshScene> readFreshScene(std::int64_t frame, const BoardConfig& board) {
+    std::string why;
+    bool bad_input = false;
+    std::string named = "?";
+    try {
+      SceneSource source = sceneSourceFor(board);
+      named = source.describe();
+      if (source.sameAs(scene_source_)) return std::nullopt;
+      Scene scene = loadScene(source);
+      return FreshScene{std::move(scene), std::move(source)};
+    } catch (const InputError& e) {
+      why = e.what();
+      bad_input = true;
+    } catch (const std::bad_alloc&) {
+      why = "out of memory (std::bad_alloc)";
+    } catch (const std::exception& e) {
+      why = e.what();
+    } catch (...) {
+      why = "an exception that is not a std::exception";
+    }
+    const std::string line =
+        errors_.record(KioskErrorKind::kScene,
+                       "SIGHUP: scene " + named + ": " + why + "; keeping the scene in use (" +
+                           scene_source_.describe() + ")",
+                       errorClockS(frame), bad_input);
+    if (!line.empty()) warn(line);
+    return std::nullopt;
+  }
+
+  // Inside the frame's recovery scope, before the renderer is rebuilt (by adoptBoard or
+  // buildRenderer). The orbit starts again from the new scene's camera.
+  struct SceneInUse {
+    Scene scene;
+    SceneSource source;
+    std::size_t key_light;
+    bool have_base_orbit;
+    OrbitCamera base_orbit;
+    glm::vec3 base_light;
+  };
+  SceneInUse swapScene(FreshScene fresh) {
+    gpu_.renderer.reset();  // the old scene's GPU data goes before the new one's is made
+    SceneInUse old{std::move(scene_), std::move(scene_source_),
+                   key_light_,        have_base_orbit_,
+                   base_orbit_,       base_light_};
+    scene_ = std::move(fresh.scene);
+    scene_source_ = std::move(fresh.source);
+    pickKeyLight();
+    have_base_orbit_ = false;
+    return old;
+  }
+  // The new scene's renderer failed: the old scene comes back, the recovery that follows the
+  // rethrown error rebuilds it, and the next SIGHUP may try the new one again.
+  void restoreScene(SceneInUse old) {
+    gpu_.renderer.reset();
+    scene_ = std::move(old.scene);
+    scene_source_ = std::move(old.source);
+    key_light_ = old.key_light;
+    have_base_orbit_ = old.have_base_orbit;
+    base_orbit_ = old.base_orbit;
+    base_light_ = old.base_light;
+  }
+
+  // SIGHUP, the board and the scene together; either may be absent (unchanged or refused).
+  void adoptReload(std::int64_t frame, std::optional<FreshBoard> board,
+                   std::optional<FreshScene> scene) {
+    std::optional<SceneInUse> old;
+    if (scene) old = swapScene(std::move(*scene));
+    try {
+      if (board) {
+        adoptBoard(frame, std::move(*board));
+      } else if (old) {
+        buildRenderer();
+      }
+    } catch (...) {
+      if (!old) throw;
+      std::string why = "an exception that is not a std::exception";
+      try {
+        throw;
+      } catch (const std::exception& e) {
+        why = e.what();
+      } catch (...) {
+      }
+      logError(KioskErrorKind::kScene, frame,
+               "SIGHUP: scene " + scene_source_.describe() + ": " + why +
+                   "; keeping the scene in use (" + old->source.describe() + ")");
+      restoreScene(std::move(*old));
+      throw;
+    }
+    if (old) {
+      ++report_->scene_reloads;
+      log("skinrender: frame " + std::to_string(frame) + ": SIGHUP: scene " +
+          scene_source_.describe() + " loaded (" + std::to_string(scene_.objects.size()) +
+          " objects)");
+    }
+  }
+
   // SIGHUP, second half, inside the frame's recovery scope: a GL error while the new renderer
   // is built brings the new board up on a fresh context.
   void adoptBoard(std::int64_t frame, FreshBoard fresh) {
@@ -418,12 +653,17 @@ class KioskLoop {
       const auto frame_start = Clock::now();
       FrameStats stats;
       std::optional<FreshBoard> fresh;
-      if (h_.reload && h_.reload->exchange(false)) fresh = readFreshBoard(frame);
+      std::optional<FreshScene> fresh_scene;
+      if (h_.reload && h_.reload->exchange(false)) {
+        fresh = readFreshBoard(frame);
+        // The scene the new board names, or (the board refused) the one the board in use names.
+        fresh_scene = readFreshScene(frame, fresh ? fresh->board : board_);
+      }
       // Whatever a frame throws is caught here: the loop must outlive any one bad frame. The frame
       // is tried again on the rebuilt context.
       std::optional<std::pair<KioskErrorKind, std::string>> failure;
       try {
-        if (fresh) adoptBoard(frame, std::move(*fresh));
+        if (fresh || fresh_scene) adoptReload(frame, std::move(fresh), std::move(fresh_scene));
         pollSwitch(frame);
         if (h_.before_frame) h_.before_frame(frame);
         applyMotion(frame);
@@ -564,6 +804,8 @@ class KioskLoop {
   void writeStatsFile(double fps, const FrameTimeHistogram& window) {
     nlohmann::json stats = {
         {"board", board_.name},
+        {"scene", scene_source_.describe()},
+        {"scene_reloads", report_->scene_reloads},
         {"preset", preset_},
         {"output", o_.output},
         {"frames", report_->frames},
@@ -644,6 +886,7 @@ class KioskLoop {
   std::vector<PoseKey> poses_;
   std::unique_ptr<FrameDumper> dumper_;
   Scene scene_;
+  SceneSource scene_source_;  // what scene_ was loaded from
   std::size_t key_light_ = 0;
   SimulatedClock switch_clock_;              // the --gpio-script's time: the frame clock
   std::optional<QualitySelection> quality_;  // emplaced by prepare()

@@ -13,6 +13,7 @@
 #include "platform/gl_context.hpp"
 #include "render/renderer.hpp"
 #include "scene/default_head.hpp"
+#include "setup/settings_resolver.hpp"
 
 namespace skin {
 
@@ -39,7 +40,15 @@ struct KioskOptions {
   // Motion, the scripted switch and the status period run on frame time (frame n at
   // n / target_fps s) instead of the wall clock: reproducible runs (tests, soaks).
   bool frame_clock = false;
+  // The scene: --scene (with its --sidecar) wins over the board file's scene, which wins over
+  // the built-in head (made with `head`). Loaded as `render --scene` loads a file
+  // (loadSceneOrDefault), with the board's asset_roots added to the loader's.
+  std::string scene_path;
+  std::string sidecar;  // --sidecar: for --scene, else for the board's scene
   DefaultHeadOptions head;
+  // --size: the headless frames' size; unset, the board's output size. With --output kms the
+  // frames are the display mode's size, and --size is refused.
+  std::optional<ImageSize> size;
 };
 
 struct KioskHooks {
@@ -75,6 +84,9 @@ struct KioskReport {
   std::int64_t lod_frames[3] = {0, 0, 0};
   int preset_changes = 0;
   int reloads = 0;
+  // SIGHUPs that found the scene's path or file changed and swapped the new scene in (a scene
+  // that fails to load is counted under errors[kScene] instead, and the old one stays).
+  int scene_reloads = 0;
   // The quality switch's GPIO outages over the whole run (a reload re-opens the switch; its
   // counts are carried over).
   int gpio_outages = 0;

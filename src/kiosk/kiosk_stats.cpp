@@ -50,6 +50,8 @@ const char* kioskErrorKindName(KioskErrorKind kind) {
       return "reload";
     case KioskErrorKind::kOther:
       return "other";
+    case KioskErrorKind::kScene:
+      return "scene";
   }
   return "?";
 }

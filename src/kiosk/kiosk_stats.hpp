@@ -35,11 +35,13 @@ std::size_t residentBytes();
 
 // What the kiosk loop caught, by where it came from: a GL error (or a reported context reset)
 // in a frame, a lost context or failed platform call, a dump (its read-back included), a SIGHUP
-// reload that was refused, anything else a frame threw. The stats file names them as
+// reload of the board that was refused, anything else a frame threw, a scene that a SIGHUP
+// found changed and could not load (the old one stays). The stats file names them as
 // kioskErrorKindName() does, under "errors".
-enum class KioskErrorKind { kGl, kPlatform, kDump, kReload, kOther };
-inline constexpr int kKioskErrorKinds = 5;
-const char* kioskErrorKindName(KioskErrorKind kind);  // "gl", "platform", "dump", "reload", "other"
+enum class KioskErrorKind { kGl, kPlatform, kDump, kReload, kOther, kScene };
+inline constexpr int kKioskErrorKinds = 6;
+// "gl", "platform", "dump", "reload", "other", "scene"
+const char* kioskErrorKindName(KioskErrorKind kind);
 
 // Counts every error, and keeps the log to one line per kind per period: a kiosk that meets the
 // same fault every frame for a week must not fill the journal, while the count still grows.
