@@ -14,3 +14,6 @@ skin_add_test(test_measurement_readback GL SOURCES test_measurement_readback.cpp
 # Skin without UVs: pre-integrated beside texture-space skin, and the CLI on the Khronos samples.
 skin_add_test(test_no_uv_objects GL SOURCES test_no_uv_objects.cpp LIBS skin_render)
 add_dependencies(test_no_uv_objects skinrender)
+# Temporal stability (issue 16): a slow orbit and a slow key-light turn against the same motion
+# with 4x finer maps, and the same pose twice giving the same frame.
+skin_add_test(test_temporal_stability GL SOURCES test_temporal_stability.cpp LIBS skin_bench)

@@ -103,6 +103,43 @@ TEST(Lod, HysteresisKeepsTheLevelNearAThreshold) {
   EXPECT_EQ(selectLod(LodLevel::kFar, 3.5, s), LodLevel::kMedium);
 }
 
+// A slow orbit at a constant distance: the equivalent distance sits on a threshold and wobbles
+// by 0.1% (rounding, a kiosk's stand). The level, and the blur passes the plan runs, must not
+// flip from one frame to the next — also for a board that asks for no hysteresis at all.
+void expectNoFlipOnThreshold(const RenderSettings& s, double threshold_m) {
+  const SceneSummary head = headWithKeyLight();
+  for (LodLevel start : {LodLevel::kNear, LodLevel::kMedium, LodLevel::kFar}) {
+    LodLevel lod = start;
+    FrameView view;
+    view.light_map_valid = true;
+    view.refresh_forced = false;
+    int blur_passes = -1;
+    LodLevel first = lod;
+    for (int frame = 0; frame < 40; ++frame) {
+      const double jitter = frame % 2 ? 1.001 : 0.999;
+      lod = selectLod(lod, threshold_m * jitter, s);
+      if (frame == 0) first = lod;
+      EXPECT_EQ(lod, first) << "threshold " << threshold_m << " m, frame " << frame
+                            << ", hysteresis " << s.lod_hysteresis;
+      view.lod = lod;
+      const int blurs = planFrame(head, s, view).count(PassKind::kBlur);
+      if (frame == 0) blur_passes = blurs;
+      EXPECT_EQ(blurs, blur_passes) << "threshold " << threshold_m << " m, frame " << frame;
+    }
+  }
+}
+
+TEST(Lod, AThresholdStraddlingJitterNeverFlipsTheLevelOrThePassCount) {
+  RenderSettings s = withLod();
+  expectNoFlipOnThreshold(s, s.lod_medium_distance_m);
+  expectNoFlipOnThreshold(s, s.lod_far_distance_m);
+  s.lod_hysteresis = 0.0f;  // the board's minimum: the floor still holds the level
+  expectNoFlipOnThreshold(s, s.lod_medium_distance_m);
+  expectNoFlipOnThreshold(s, s.lod_far_distance_m);
+  // The floor is small: 2% past a threshold still changes level.
+  EXPECT_EQ(selectLod(LodLevel::kNear, 1.5 * (1.0 + 2 * kMinLodHysteresis), s), LodLevel::kMedium);
+}
+
 TEST(Lod, EquivalentDistanceIsTheReferenceHeadsDistanceAtTheSameProjectedSize) {
   // The reference head (0.12 m, 30 degrees) at 2 m is 2 m; twice as big a head at 4 m looks the
   // same; a lens of half the field of view makes it look twice as close.

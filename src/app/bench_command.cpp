@@ -242,6 +242,11 @@ void addBenchOptions(CLI::App& command, BenchCommandOptions* o) {
       ->default_str("0.3 (quick: 1)");
   command.add_option("--cache-dir", o->bench.cache_dir, "Reference result cache folder");
   command.add_flag("--no-cache{false}", o->bench.use_cache, "Do not use the reference cache");
+  command.add_flag("--no-temporal{false}", o->bench.temporal,
+                   "Leave out the temporal-stability section (a slow orbit and a slow key-light "
+                   "turn per preset and plain, against 4x finer light and shadow maps)");
+  command.add_flag("--temporal-only", o->bench.temporal_only,
+                   "Only the temporal-stability section, no sweep");
   command.add_option("--csv", o->csv, "Write one row per configuration as CSV");
   command.add_option("--json", o->json,
                      "Write the run as JSON: GL_RENDERER, options, every row with per-pass "

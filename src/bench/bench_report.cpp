@@ -116,6 +116,44 @@ void printBenchTable(std::ostream& out, const BenchReport& report) {
   }
 }
 
+void printTemporalTable(std::ostream& out, const BenchReport& report) {
+  const TemporalOptions& t = report.temporal_options;
+  out << "temporal stability: " << formatNumber(t.step_deg, 2) << " deg a frame, " << t.frames
+      << " frames, " << report.temporal_width << "x" << report.temporal_height
+      << ", against the same motion with " << t.reference_scale
+      << "x finer light and shadow maps, unculled; skin pixels, linear radiance\n";
+  char line[512];
+  std::snprintf(line, sizeof(line), "%-14s %-6s %5s %6s %6s %6s %7s %7s %7s %7s %7s %7s %8s %7s\n",
+                "config", "motion", "lmap", "shadow", "r_lmap", "r_shad", "rms%_r", "rms%_g",
+                "rms%_b", "p99%_r", "p99%_g", "p99%_b", "motion%r", "s");
+  out << line;
+  for (const TemporalRow& r : report.temporal) {
+    if (!r.ok()) {
+      std::snprintf(line, sizeof(line), "%-14s %-6s failed: %s\n", r.config.c_str(),
+                    temporalMotionName(r.motion), r.error.c_str());
+      out << line;
+      continue;
+    }
+    const TemporalErrors& e = r.errors;
+    std::snprintf(line, sizeof(line),
+                  "%-14s %-6s %5d %6d %6d %6d %7s %7s %7s %7s %7s %7s %8s %7s\n", r.config.c_str(),
+                  temporalMotionName(r.motion), r.light_map_size, r.shadow_map_size,
+                  r.reference_light_map_size, r.reference_shadow_map_size,
+                  formatNumber(100.0 * e.rms_relative[0], 3).c_str(),
+                  formatNumber(100.0 * e.rms_relative[1], 3).c_str(),
+                  formatNumber(100.0 * e.rms_relative[2], 3).c_str(),
+                  formatNumber(100.0 * e.p99_relative[0], 3).c_str(),
+                  formatNumber(100.0 * e.p99_relative[1], 3).c_str(),
+                  formatNumber(100.0 * e.p99_relative[2], 3).c_str(),
+                  formatNumber(100.0 * e.motion_rms_relative[0], 2).c_str(),
+                  formatNumber(r.seconds, 1).c_str());
+    out << line;
+  }
+  out << "rms%: RMS over skin pixels and frame pairs of (change - the reference's change), % of "
+         "the mean skin radiance; p99%: its 99th percentile; motion%r: the reference's own red "
+         "change, the scale\n";
+}
+
 std::string benchCsv(const BenchReport& report) {
   std::ostringstream out;
   out << "config,axis,technique,light_map_size,light_map_format,blur_passes,taps_per_pass,"
@@ -220,6 +258,36 @@ std::string benchJson(const BenchReport& report) {
     });
     if (r.on_front) front.push_back(r.config.label);
   }
+  nlohmann::json temporal_rows = nlohmann::json::array();
+  for (const TemporalRow& r : report.temporal) {
+    const TemporalErrors& e = r.errors;
+    temporal_rows.push_back({
+        {"config", r.config},
+        {"motion", temporalMotionName(r.motion)},
+        {"error", r.error},
+        {"light_map_size", r.light_map_size},
+        {"shadow_map_size", r.shadow_map_size},
+        {"reference_light_map_size", r.reference_light_map_size},
+        {"reference_shadow_map_size", r.reference_shadow_map_size},
+        {"rms_relative", rgb(e.rms_relative)},
+        {"p99_relative", rgb(e.p99_relative)},
+        {"motion_rms_relative", rgb(e.motion_rms_relative)},
+        {"flicker_rms_relative", rgb(e.flicker_rms_relative)},
+        {"test_flicker_rms_relative", rgb(e.test_flicker_rms_relative)},
+        {"reference_flicker_rms_relative", rgb(e.reference_flicker_rms_relative)},
+        {"mean_radiance", rgb(e.mean_radiance)},
+        {"samples", e.samples},
+        {"pairs", e.pairs},
+        {"seconds", num(r.seconds)},
+    });
+  }
+  const nlohmann::json temporal = {
+      {"step_deg", report.temporal_options.step_deg},
+      {"frames", report.temporal_options.frames},
+      {"reference_scale", report.temporal_options.reference_scale},
+      {"size", {report.temporal_width, report.temporal_height}},
+      {"rows", temporal_rows},
+  };
   const nlohmann::json j = {
       {"board", report.board},
       {"anchor", report.anchor},
@@ -243,11 +311,19 @@ std::string benchJson(const BenchReport& report) {
       {"pareto_front", front},
       {"seconds", report.seconds},
       {"rows", rows},
+      {"temporal", temporal},
   };
   return j.dump(2) + "\n";
 }
 
 void printBenchSummary(std::ostream& out, const BenchReport& report) {
+  if (report.rows.empty() && !report.temporal.empty()) {  // --temporal-only
+    out << "skinrender bench: board " << report.board << ", GL_RENDERER " << report.gl_renderer
+        << " (" << report.gl_version << ")\n";
+    printTemporalTable(out, report);
+    out << "took " << formatNumber(report.seconds, 1) << " s\n";
+    return;
+  }
   out << "skinrender bench: board " << report.board << ", " << report.width << "x" << report.height
       << ", " << report.frames << " frames after " << report.warmup << " warm-up, GL_RENDERER "
       << report.gl_renderer << " (" << report.gl_version << "), timing " << report.timing_method
@@ -280,6 +356,7 @@ void printBenchSummary(std::ostream& out, const BenchReport& report) {
         << formatNumber(100.0 * (report.anchor_end_ms / first - 1.0), 1) << "%)\n";
   }
   for (const auto& n : report.notes) out << "note: " << n << "\n";
+  if (!report.temporal.empty()) printTemporalTable(out, report);
   out << "sweep took " << formatNumber(report.seconds, 1) << " s\n";
 }
 

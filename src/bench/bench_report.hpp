@@ -17,6 +17,8 @@ void printBenchTable(std::ostream& out, const BenchReport& report);
 // The run's header (board, size, GL_RENDERER, reference), the table, the anchor's drift, the
 // notes and the sweep's duration.
 void printBenchSummary(std::ostream& out, const BenchReport& report);
+// The temporal-stability section: per configuration and motion, per channel.
+void printTemporalTable(std::ostream& out, const BenchReport& report);
 std::string benchCsv(const BenchReport& report);
 std::string benchJson(const BenchReport& report);
 

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <map>
 #include <memory>
@@ -141,6 +142,62 @@ void resolveOptions(const BoardConfig& board, BenchOptions* o) {
   if (o->width < 1 || o->height < 1 || o->width > 16384 || o->height > 16384) {
     throw std::invalid_argument("--size " + std::to_string(o->width) + "x" +
                                 std::to_string(o->height) + ": each side must be in 1..16384");
+  }
+  // The section's reference renders 4x finer maps (medium: a 4096 light map): minutes on
+  // llvmpipe, too long for a quick run unless asked for alone.
+  if (o->quick && !o->temporal_only) o->temporal = false;
+  if (o->temporal_frames == 0) o->temporal_frames = o->quick ? 4 : 10;
+  if (o->temporal_width == 0 || o->temporal_height == 0) {
+    o->temporal_width = o->quick ? 160 : 320;
+    o->temporal_height = o->quick ? 120 : 240;
+  }
+  if (o->temporal_frames < 2 || o->temporal_frames > 1000) {
+    throw std::invalid_argument("temporal frames " + std::to_string(o->temporal_frames) +
+                                ": outside 2..1000");
+  }
+}
+
+// The temporal-stability section: every preset and plain (the anchor's settings with Lambert),
+// each through a slow orbit and a slow turn of the key light, against the same motion with 4x
+// finer light and shadow maps.
+void runTemporalSection(const GlCapabilities& caps, const Scene& scene, const BoardConfig& board,
+                        const BenchOptions& options,
+                        const std::function<void(const std::string&)>& message,
+                        BenchReport* report) {
+  report->temporal_options.frames = options.temporal_frames;
+  report->temporal_width = options.temporal_width;
+  report->temporal_height = options.temporal_height;
+  std::vector<std::pair<std::string, RenderSettings>> configs;
+  for (const QualityPreset& p : board.presets) {
+    configs.emplace_back(
+        p.name, settingsForPreset(board, p, options.temporal_width, options.temporal_height));
+  }
+  RenderSettings plain = settingsForPreset(board, board.preset(anchorPresetName(board)),
+                                           options.temporal_width, options.temporal_height);
+  plain.technique = Technique::kPlain;
+  configs.emplace_back("plain", plain);
+  for (const auto& [name, settings] : configs) {
+    for (TemporalMotion motion : {TemporalMotion::kCameraOrbit, TemporalMotion::kLightRotation}) {
+      TemporalRow row;
+      row.config = name;
+      row.motion = motion;
+      row.light_map_size = settings.technique == Technique::kPlain ? 0 : settings.light_map_size;
+      row.shadow_map_size = settings.shadow_map_size;
+      message("temporal: " + name + ", " + temporalMotionName(motion) + " ...");
+      try {
+        const TemporalMeasure measure =
+            measureTemporalStability(caps, scene, settings, motion, report->temporal_options);
+        row.errors = measure.errors;
+        row.reference_light_map_size =
+            settings.technique == Technique::kPlain ? 0 : measure.reference.light_map_size;
+        row.reference_shadow_map_size = measure.reference.shadow_map_size;
+        row.seconds = measure.seconds;
+      } catch (const std::runtime_error& e) {  // GlError (e.g. GL_OUT_OF_MEMORY) and the like
+        row.error = e.what();
+        message("temporal: " + name + ", " + temporalMotionName(motion) + ": " + row.error);
+      }
+      report->temporal.push_back(row);
+    }
   }
 }
 
@@ -354,6 +411,12 @@ BenchReport runBench(const GlCapabilities& caps, const Scene& scene, const Board
   report.warmup = options.warmup;
   report.quick = options.quick;
   report.reference_spacing_mm = options.reference_spacing_mm;
+  if (options.temporal_only) {
+    runTemporalSection(caps, scene, board, options, message, &report);
+    report.seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return report;
+  }
   const std::vector<BenchConfig> configs = designSweep(board, caps, options, &report.notes);
   for (const auto& n : report.notes) message(n);
 
@@ -427,6 +490,7 @@ BenchReport runBench(const GlCapabilities& caps, const Scene& scene, const Board
     report.rows[i].on_front = front[i];
     report.rows[i].time_ratio = report.rows[i].ok() ? report.rows[i].frame_ms / anchor_ms : kNaN;
   }
+  if (options.temporal) runTemporalSection(caps, scene, board, options, message, &report);
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return report;
 }

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/bench_temporal.hpp"
 #include "config/board_config.hpp"
 #include "config/render_settings.hpp"
 #include "gl/capabilities.hpp"
@@ -41,6 +42,13 @@ struct BenchOptions {
   double reference_spacing_mm = 0.0;  // 0: the reference's default (quick: 1 mm)
   std::string cache_dir;              // reference cache; empty: the default folder
   bool use_cache = true;
+  // The temporal-stability section (bench_temporal.hpp): every preset and plain, a slow orbit
+  // and a slow key-light turn, at its own small size (the reference renders 4x finer maps).
+  bool temporal = true;
+  bool temporal_only = false;  // the section alone, no sweep
+  int temporal_frames = 0;     // 0: 10 (quick: 4)
+  int temporal_width = 0;      // 0: 320x240 (quick: 160x120)
+  int temporal_height = 0;
 };
 
 // One value per colour channel, r, g, b; NaN where a row has no such measure.
@@ -125,6 +133,11 @@ struct BenchReport {
   std::vector<std::string> notes;  // what was skipped and why
   std::vector<BenchRow> rows;
   int anchor_row = -1;
+  // The temporal-stability section: per configuration, the orbit and the light turn.
+  TemporalOptions temporal_options;
+  int temporal_width = 0;
+  int temporal_height = 0;
+  std::vector<TemporalRow> temporal;
   double seconds = 0.0;
 };
 

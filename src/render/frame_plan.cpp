@@ -48,7 +48,9 @@ SceneSummary summarizeScene(const Scene& scene) {
 }
 
 LodLevel selectLod(LodLevel previous, double d, const RenderSettings& s) {
-  const double h = std::clamp(static_cast<double>(s.lod_hysteresis), 0.0, 0.9);
+  // Never below kMinLodHysteresis: at 0 a head that sits on a threshold flips level with every
+  // rounding of its equivalent distance (a kiosk's orbit at a constant distance does that).
+  const double h = std::clamp(static_cast<double>(s.lod_hysteresis), kMinLodHysteresis, 0.9);
   const double medium = s.lod_medium_distance_m;
   const double far = std::max(static_cast<double>(s.lod_far_distance_m), medium);
   // Thresholds shifted so that staying at the previous level is favoured.

@@ -41,6 +41,10 @@ const char* lodName(LodLevel level);
 // `equivalent_distance_m` (see equivalentDistance()), given the level of the previous frame
 // (hysteresis: a level is left towards the cheaper one only past threshold * (1 + h), and back
 // only inside threshold * (1 - h)).
+// The hysteresis is at least kMinLodHysteresis whatever the settings say, so a distance that
+// jitters by less than that around a threshold never flips the level (and the blur-pass count
+// that follows from it).
+inline constexpr double kMinLodHysteresis = 0.01;
 LodLevel selectLod(LodLevel previous, double equivalent_distance_m, const RenderSettings& settings);
 
 // What this frame knows about the view, computed by the renderer from the camera.
