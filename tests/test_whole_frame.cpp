@@ -95,7 +95,9 @@ TEST_F(WholeFrameTest, DefaultHeadFillsTheLightMapAndIsMultisampled) {
   } else {
     EXPECT_EQ(renderer.msaaSamples(), 1);
   }
-  if (std::getenv("CI")) EXPECT_TRUE(four) << "CI's llvmpipe offers 4x MSAA on both platforms";
+  if (std::getenv("CI")) {
+    EXPECT_TRUE(four) << "CI's llvmpipe offers 4x MSAA on both platforms";
+  }
 }
 
 TEST_F(WholeFrameTest, NoseShadowsTheFaceAndEarShadowsTheSideOfTheHead) {
