@@ -84,19 +84,20 @@ std::string asGltf(json doc, const Bytes& bin) {
 skin::Scene sphereScene(int rings, int segs, bool images) {
   skin::Scene s;
   skin::SceneObject o;
+  skin::Mesh& m = o.mesh.edit();
   for (int r = 0; r <= rings; ++r) {
     for (int k = 0; k <= segs; ++k) {
       const float th = 3.14159265f * r / rings, ph = 6.2831853f * k / segs;
       const glm::vec3 p(std::sin(th) * std::cos(ph), std::cos(th), std::sin(th) * std::sin(ph));
-      o.mesh.positions.push_back(0.1f * p);
-      o.mesh.normals.push_back(p);
-      o.mesh.uv0.push_back({static_cast<float>(k) / segs, static_cast<float>(r) / rings});
+      m.positions.push_back(0.1f * p);
+      m.normals.push_back(p);
+      m.uv0.push_back({static_cast<float>(k) / segs, static_cast<float>(r) / rings});
     }
   }
   for (int r = 0; r < rings; ++r) {
     for (int k = 0; k < segs; ++k) {
       const std::uint32_t a = r * (segs + 1) + k, b = a + segs + 1;
-      o.mesh.indices.insert(o.mesh.indices.end(), {a, a + 1, b, a + 1, b + 1, b});
+      m.indices.insert(m.indices.end(), {a, a + 1, b, a + 1, b + 1, b});
     }
   }
   if (images) {
