@@ -131,6 +131,32 @@ std::string fixed(double value, int digits) {
 }
 
 // Everything that lives on one GL context; rebuilt whole after a GL error or a reset.
+// Why a SIGHUP read failed, in one line, and whether the input itself was at fault: a file's
+// own errors (board ConfigError, BadOption, scene InputError) are answered on every SIGHUP, since
+// a person sent it and needs the reason; anything else is logged as the rate limit allows. Call
+// it only inside a catch block: it rethrows the exception being handled to classify it.
+struct ReadFailure {
+  std::string why;
+  bool bad_input = false;
+};
+ReadFailure currentReadFailure() {
+  try {
+    throw;
+  } catch (const ConfigError& e) {
+    return {e.what(), true};
+  } catch (const BadOption& e) {
+    return {e.what(), true};
+  } catch (const InputError& e) {
+    return {e.what(), true};
+  } catch (const std::bad_alloc&) {
+    return {"out of memory (std::bad_alloc)", false};
+  } catch (const std::exception& e) {
+    return {e.what(), false};
+  } catch (...) {
+    return {"an exception that is not a std::exception", false};
+  }
+}
+
 struct GpuState {
   std::unique_ptr<KioskDisplay> display;
   GlCapabilities caps;
@@ -415,32 +441,20 @@ class KioskLoop {
   // nothing. Never throws. A file's own errors are answered on every SIGHUP (a person sent it
   // and needs the reason); anything else is logged as the rate limit allows. Both are counted.
   std::optional<FreshBoard> readFreshBoard(std::int64_t frame) {
-    std::string why;
-    bool bad_input = false;
     try {
       FreshBoard fresh;
       fresh.board = loadBoard(o_.board, qualityRequest());
       fresh.source = switchSourceFor(fresh.board);
       if (h_.before_reload) h_.before_reload(frame);
       return fresh;
-    } catch (const ConfigError& e) {
-      why = e.what();
-      bad_input = true;
-    } catch (const BadOption& e) {
-      why = e.what();
-      bad_input = true;
-    } catch (const std::bad_alloc&) {
-      why = "out of memory (std::bad_alloc)";
-    } catch (const std::exception& e) {
-      why = e.what();
     } catch (...) {
-      why = "an exception that is not a std::exception";
+      const ReadFailure failure = currentReadFailure();
+      const std::string line = errors_.record(
+          KioskErrorKind::kReload, "SIGHUP: " + failure.why + "; keeping the board config in use",
+          errorClockS(frame), failure.bad_input);
+      if (!line.empty()) warn(line);
+      return std::nullopt;
     }
-    const std::string line = errors_.record(KioskErrorKind::kReload,
-                                            "SIGHUP: " + why + "; keeping the board config in use",
-                                            errorClockS(frame), bad_input);
-    if (!line.empty()) warn(line);
-    return std::nullopt;
   }
 
   struct FreshScene {
@@ -452,8 +466,6 @@ class KioskLoop {
   // scene in use is touched. Never throws; a scene that fails to load leaves the one in use, and
   // the next SIGHUP tries again (a person fixes the file and signals again).
   std::optional<FreshScene> readFreshScene(std::int64_t frame, const BoardConfig& board) {
-    std::string why;
-    bool bad_input = false;
     std::string named = "?";
     try {
       SceneSource source = sceneSourceFor(board);
@@ -461,23 +473,16 @@ class KioskLoop {
       if (source.sameAs(scene_source_)) return std::nullopt;
       Scene scene = loadScene(source);
       return FreshScene{std::move(scene), std::move(source)};
-    } catch (const InputError& e) {
-      why = e.what();
-      bad_input = true;
-    } catch (const std::bad_alloc&) {
-      why = "out of memory (std::bad_alloc)";
-    } catch (const std::exception& e) {
-      why = e.what();
     } catch (...) {
-      why = "an exception that is not a std::exception";
+      const ReadFailure failure = currentReadFailure();
+      const std::string line =
+          errors_.record(KioskErrorKind::kScene,
+                         "SIGHUP: scene " + named + ": " + failure.why +
+                             "; keeping the scene in use (" + scene_source_.describe() + ")",
+                         errorClockS(frame), failure.bad_input);
+      if (!line.empty()) warn(line);
+      return std::nullopt;
     }
-    const std::string line =
-        errors_.record(KioskErrorKind::kScene,
-                       "SIGHUP: scene " + named + ": " + why + "; keeping the scene in use (" +
-                           scene_source_.describe() + ")",
-                       errorClockS(frame), bad_input);
-    if (!line.empty()) warn(line);
-    return std::nullopt;
   }
 
   // Inside the frame's recovery scope, before the renderer is rebuilt (by adoptBoard or
