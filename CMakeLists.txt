@@ -56,6 +56,16 @@ else()
 endif()
 
 set(SKIN_WARNINGS -Wall -Wextra -Wpedantic)
+# Hidden by default: only include/skin/'s SKIN_API names are exported from the library
+# (cmake/skin_library.cmake); PIC everywhere, so the layers can go into libskin-es.so too.
+set(CMAKE_C_VISIBILITY_PRESET hidden)
+set(CMAKE_CXX_VISIBILITY_PRESET hidden)
+set(CMAKE_VISIBILITY_INLINES_HIDDEN ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # GCC makes inline variables STB_GNU_UNIQUE, a binding objcopy --localize-hidden leaves global.
+  add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-fno-gnu-unique>)
+endif()
 
 # --- GL loader: generated at build time by Debian's python3-glad, offline -------------------
 find_program(GLAD_EXECUTABLE glad REQUIRED)
@@ -260,6 +270,9 @@ skin_layer_root(skinrender src/app)
 target_link_libraries(skinrender PRIVATE skin_kiosk skin_bench skin_setup skin_render
                                          skin_reference CLI11::CLI11)
 target_compile_options(skinrender PRIVATE ${SKIN_WARNINGS})
+
+# The library a host program embeds (include/skin/, src/api), its install and package files.
+include(cmake/skin_library.cmake)
 
 if(SKIN_BUILD_TESTS)
   enable_testing()

@@ -85,7 +85,11 @@ class Renderer {
   // Copies the final image into framebuffer `draw_framebuffer` (0: the window or GBM surface)
   // over (0, 0)..(width, height), scaled with linear filtering when the sizes differ, on the
   // GPU: a display needs no read-back. Leaves GL_FRAMEBUFFER bound to `draw_framebuffer`.
-  void blitFinalImage(GLuint draw_framebuffer, int width, int height) const;
+  void blitFinalImage(GLuint draw_framebuffer, int width, int height) const {
+    blitFinalImage(draw_framebuffer, 0, 0, width, height);
+  }
+  // The same into the rectangle (x, y)..(x + width, y + height) of `draw_framebuffer`.
+  void blitFinalImage(GLuint draw_framebuffer, int x, int y, int width, int height) const;
   // The light map the final pass sampled, linear irradiance RGBA (alpha = coverage), row 0 =
   // v = 0. Empty for the plain technique.
   std::vector<float> lightMapLinear() const;

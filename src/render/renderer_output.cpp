@@ -97,12 +97,12 @@ std::vector<std::uint8_t> Renderer::finalImageRgba8() const {
   return flipRows(final_target_.readRgba8(), final_target_.width(), final_target_.height(), 4);
 }
 
-void Renderer::blitFinalImage(GLuint draw_framebuffer, int width, int height) const {
+void Renderer::blitFinalImage(GLuint draw_framebuffer, int x, int y, int width, int height) const {
   glBindFramebuffer(GL_READ_FRAMEBUFFER, final_target_.framebuffer());
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, draw_framebuffer);
   const int w = final_target_.width(), h = final_target_.height();
   // Both are bottom-up GL images: no flip.
-  glBlitFramebuffer(0, 0, w, h, 0, 0, width, height, GL_COLOR_BUFFER_BIT,
+  glBlitFramebuffer(0, 0, w, h, x, y, x + width, y + height, GL_COLOR_BUFFER_BIT,
                     w == width && h == height ? GL_NEAREST : GL_LINEAR);
   glBindFramebuffer(GL_FRAMEBUFFER, draw_framebuffer);
   checkGl("blit of the final image to framebuffer " + std::to_string(draw_framebuffer));
