@@ -236,6 +236,7 @@ skin_layer(skin_setup src/setup DEPS skin_control skin_gpio_system skin_platform
 # kiosk: the long-running display loop; bench: the speed/accuracy sweep and its plots.
 skin_layer(skin_kiosk src/kiosk DEPS skin_setup skin_render skin_kms nlohmann_json::nlohmann_json)
 skin_layer(skin_bench src/bench DEPS skin_setup skin_render skin_reference)
+skin_layer(skin_selftest src/selftest DEPS skin_setup skin_render skin_reference)
 
 # Every header compiles on its own with only its layer's include path: it is self-contained, and
 # a wrong-way include in a header that only upper layers include (which their builds would not
@@ -257,7 +258,7 @@ function(skin_check_headers target folder)
   target_compile_options(${target}_headers PRIVATE ${SKIN_WARNINGS})
 endfunction()
 if(SKIN_CHECK_HEADERS AND NOT SKIN_SANITIZE)
-  foreach(layer base gl scene config control passes render reference setup kiosk bench)
+  foreach(layer base gl scene config control passes render reference setup kiosk bench selftest)
     skin_check_headers(skin_${layer} src/${layer})
   endforeach()
   skin_check_headers(skin_kms platform)
@@ -267,7 +268,7 @@ endif()
 file(GLOB SKIN_APP_SRC CONFIGURE_DEPENDS src/app/*.cpp)
 add_executable(skinrender ${SKIN_APP_SRC})
 skin_layer_root(skinrender src/app)
-target_link_libraries(skinrender PRIVATE skin_kiosk skin_bench skin_setup skin_render
+target_link_libraries(skinrender PRIVATE skin_kiosk skin_bench skin_selftest skin_setup skin_render
                                          skin_reference CLI11::CLI11)
 target_compile_options(skinrender PRIVATE ${SKIN_WARNINGS})
 

@@ -16,8 +16,11 @@ INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"')
 # Layer name -> folder, relative to the source root.
 LAYERS = {name: os.path.join("src", name) for name in (
     "base", "gl", "scene", "config", "control", "passes", "render", "reference", "setup",
-    "kiosk", "bench", "app")}
+    "kiosk", "bench", "selftest", "api", "app")}
 LAYERS["platform"] = "platform"
+LAYERS["skin"] = os.path.join("include", "skin")  # the public headers, "skin/skin.hpp"
+# Written by CMake into the build tree (cmake/skin_library.cmake, cmake/packaging.cmake).
+GENERATED = {"skin/version.hpp", "config/board_data_dir.hpp"}
 
 
 def offences(root: str):
@@ -37,6 +40,8 @@ def offences(root: str):
                         layer = included.split("/", 1)[0]
                         if ".." in included.split("/") or layer not in LAYERS or "/" not in included:
                             yield f'{where}: #include "{included}" is not written from a layer root'
+                        elif included in GENERATED:
+                            continue
                         elif not os.path.isfile(os.path.join(root, LAYERS[layer],
                                                               included.split("/", 1)[1])):
                             yield f'{where}: #include "{included}" names no file of layer {layer}'

@@ -8,6 +8,7 @@
 #include "app/kiosk_command.hpp"
 #include "app/reference_command.hpp"
 #include "app/render_command.hpp"
+#include "app/selftest_command.hpp"
 #include "config/board_catalog.hpp"
 #include "config/board_config.hpp"
 #include "control/quality_switch.hpp"
@@ -80,6 +81,13 @@ int main(int argc, char** argv) {
       "the board config");
   skin::addKioskOptions(*kiosk, &kiosk_options);
 
+  skin::SelftestOptions selftest_options;
+  CLI::App* selftest = app.add_subcommand(
+      "selftest",
+      "Smoke test for a board image: render known-answer scenes and check them (exit 0: all "
+      "pass, 1: a check failed)");
+  skin::addSelftestOptions(*selftest, &selftest_options);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -97,5 +105,6 @@ int main(int argc, char** argv) {
   if (bench->parsed()) return skin::runBenchCommand(bench_options);
   if (gpio_check->parsed()) return gpioCheck(check_board);
   if (kiosk->parsed()) return skin::runKioskCommand(kiosk_options);
+  if (selftest->parsed()) return skin::runSelftestCommand(selftest_options);
   return 2;
 }
