@@ -12,6 +12,7 @@ packages=(
   libgpiod-dev libdrm-dev libgbm-dev                    # libgpiod 1.6 (switch); KMS/GBM kiosk output
   libudev-dev                                           # kiosk: hotplug events (optional at build)
   systemd                                               # systemd-analyze verify of the kiosk unit
+  dpkg-dev                                              # cpack -G DEB: dpkg-shlibdeps
   python3-glad                                          # GL loader generator
   libgtest-dev
   python3-matplotlib python3-numpy                      # scripts/make_readme_pictures.sh

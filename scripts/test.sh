@@ -10,7 +10,9 @@ cd "$(dirname "$0")/.."
 bash scripts/install_deps.sh
 mode="${1:-}"
 dir=${SKIN_BUILD_DIR:-build-test}
-flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo)
+# /usr: the prefix the .deb installs to (scripts/package_test.sh packages this tree; the unit's
+# ExecStart and skinrender's boards folder name the prefix).
+flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_INSTALL_PREFIX=/usr)
 targets=()
 select=()
 if [ "$mode" = "--sanitize" ] || [ "$mode" = "--lsan-soak" ]; then

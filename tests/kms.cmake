@@ -1,7 +1,8 @@
 # platform/kms_*: the kiosk's KMS output through the DrmApi seam against a scripted fake
 # (tests/fakes/fake_drm.*): card selection on recorded board layouts, waiting for a display,
 # DRM master, modifier-aware framebuffers, flips paced on a fake vblank clock, unplug and replug.
-# No GL, no /dev/dri. test_kms_unit checks the shipped systemd unit and the sd_notify protocol.
+# No GL, no /dev/dri. test_kms_unit checks the systemd unit this tree installs (configured by
+# cmake/packaging.cmake, which gives the test its path) and the sd_notify protocol.
 add_library(skin_fake_drm STATIC fakes/fake_drm.cpp)
 target_include_directories(skin_fake_drm PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/fakes)
 target_link_libraries(skin_fake_drm PUBLIC skin_kms)

@@ -1,5 +1,6 @@
-// The shipped systemd unit (board_configs/skinrender-kiosk.service) and the sd_notify protocol
-// the kiosk speaks to it (platform/systemd_notify.*).
+// The systemd unit this tree installs (board_configs/skinrender-kiosk.service.in, configured by
+// cmake/packaging.cmake into the build tree) and the sd_notify protocol the kiosk speaks to it
+// (platform/systemd_notify.*).
 #include <gtest/gtest.h>
 #include <sys/socket.h>
 #include <sys/un.h>
@@ -20,8 +21,7 @@
 namespace skin {
 namespace {
 
-const std::string kUnitPath =
-    std::string(SKIN_SOURCE_DIR) + "/board_configs/skinrender-kiosk.service";
+const std::string kUnitPath = SKIN_KIOSK_UNIT;
 
 std::string readUnit() {
   std::ifstream in(kUnitPath);
@@ -44,12 +44,12 @@ TEST(KmsUnitTest, SystemdAnalyzeVerifyIsClean) {
   const std::string analyze = SYSTEMD_ANALYZE;
   ASSERT_FALSE(analyze.empty() || analyze.find("NOTFOUND") != std::string::npos)
       << "systemd-analyze is missing: scripts/install_deps.sh installs systemd";
-  // verify checks that ExecStart exists: point it at the binary this tree built.
+  // verify checks that ExecStart exists: point the installed path at the binary this tree built.
   const std::filesystem::path dir =
       std::filesystem::temp_directory_path() / ("skin_unit_" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
   std::string unit = readUnit();
-  const std::string installed = "/usr/local/bin/skinrender";
+  const std::string installed = SKIN_INSTALL_FULL_BINDIR "/skinrender";
   const std::size_t at = unit.find("ExecStart=" + installed);
   ASSERT_NE(at, std::string::npos);
   unit.replace(at + 10, installed.size(), SKINRENDER_EXE);
@@ -87,6 +87,37 @@ TEST(KmsUnitTest, OnlyGroupsEveryBoardHas) {
   ASSERT_NE(at, std::string::npos);
   const std::string groups = unit.substr(at, unit.find('\n', at) - at);
   EXPECT_EQ(groups, "SupplementaryGroups=video render") << "a missing group fails with 216/GROUP";
+}
+
+TEST(KmsUnitTest, ExecStartIsTheBinaryOfTheInstallPrefix) {
+  const std::string unit = directives();
+  EXPECT_NE(unit.find("\nExecStart=" SKIN_INSTALL_FULL_BINDIR "/skinrender kiosk "),
+            std::string::npos)
+      << unit;
+  const std::string text = readUnit();
+  EXPECT_EQ(text.find("@CMAKE_"), std::string::npos) << "a placeholder configure_file left";
+  EXPECT_EQ(text.find("@SKIN_"), std::string::npos) << "a placeholder configure_file left";
+  EXPECT_NE(text.find("/skin-es/boards"), std::string::npos) << "the comment names the folder";
+}
+
+// Its own user, and the sandbox a KMS kiosk allows: /dev/dri, /dev/gpiochip* and the vendor GPU
+// nodes stay reachable, everything it writes is under its RuntimeDirectory.
+TEST(KmsUnitTest, RunsAsItsOwnUserInASandboxThatKeepsTheDevices) {
+  const std::string unit = directives();
+  for (const char* line : {"User=skin-es\n", "Group=skin-es\n", "NoNewPrivileges=yes\n",
+                           "ProtectSystem=strict\n", "ProtectHome=yes\n", "PrivateTmp=yes\n",
+                           "RuntimeDirectory=skinrender\n", "CapabilityBoundingSet=\n"}) {
+    EXPECT_NE(unit.find(std::string("\n") + line), std::string::npos) << line;
+  }
+  // A /dev without the GPU (PrivateDevices), or a device allow-list (DeviceAllow, ProtectClock
+  // implies one), shuts the kiosk out of its display; llvmpipe's JIT needs W+X pages.
+  for (const char* key : {"PrivateDevices=", "DeviceAllow=", "DevicePolicy=", "ProtectClock=",
+                          "MemoryDenyWriteExecute=", "PrivateUsers=", "PrivateNetwork="}) {
+    EXPECT_EQ(unit.find(std::string("\n") + key), std::string::npos) << key;
+  }
+  // ProtectSystem=strict leaves only the RuntimeDirectory writable: the stats go there.
+  EXPECT_NE(unit.find("--stats-json /run/skinrender/"), std::string::npos);
+  EXPECT_EQ(unit.find("--dump-every"), std::string::npos) << "a dump folder needs a StateDirectory";
 }
 
 // A datagram socket standing in for systemd's notify socket.

@@ -17,9 +17,21 @@
 
 namespace {
 
+// Every board `--board NAME` can name, with the file (or "built in") it comes from and the
+// copies it shadows; a board file that does not parse is the one-line error and exit code 2.
 int listBoards() {
-  for (const skin::BoardConfig& board : skin::shippedBoards()) {
-    std::cout << board.name << ": " << board.description << "\n";
+  std::vector<skin::FoundBoard> found;
+  try {
+    found = skin::findAllBoards(skin::boardSearchDirs());
+  } catch (const skin::ConfigError& e) {
+    std::cerr << "skinrender: " << e.what() << "\n";
+    return 2;
+  }
+  for (const skin::FoundBoard& entry : found) {
+    const skin::BoardConfig& board = entry.board;
+    std::cout << board.name << ": " << board.description << "\n  from " << entry.origin;
+    for (const std::string& hidden : entry.shadowed) std::cout << " (shadows " << hidden << ")";
+    std::cout << "\n";
     for (const skin::QualityPreset& p : board.presets) {
       std::cout << "  " << p.name << (p.name == board.default_preset ? " (default)" : "")
                 << ": light map " << p.light_map_size << ", " << p.blur_passes << " blur passes x "
