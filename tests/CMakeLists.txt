@@ -1,6 +1,20 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# Cross builds (cmake/toolchains/): tests that run skinrender as a child exec it from inside
+# the emulated test, where the kernel cannot start a foreign binary without binfmt_misc, so they
+# get a host script that runs it under the same emulator. Each test also gets its target's name
+# as a label, so scripts/cross_test.sh picks test binaries with ctest -L.
+set(SKIN_TEST_SKINRENDER_EXE $<TARGET_FILE:skinrender>)
+if(CMAKE_CROSSCOMPILING AND CMAKE_CROSSCOMPILING_EMULATOR)
+  list(JOIN CMAKE_CROSSCOMPILING_EMULATOR " " skin_emulator_command)
+  set(SKIN_TEST_SKINRENDER_EXE ${CMAKE_BINARY_DIR}/skinrender-emulated)
+  file(GENERATE OUTPUT ${SKIN_TEST_SKINRENDER_EXE}
+       CONTENT "#!/bin/sh\nexec ${skin_emulator_command} $<TARGET_FILE:skinrender> \"$@\"\n"
+       FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE
+                        WORLD_READ WORLD_EXECUTE)
+endif()
+
 # skin_add_test(NAME SOURCES ... LIBS ... [GL])
 # GL tests run once per headless platform: EGL always, OSMesa when it was built. The platform
 # reaches the test through SKIN_TEST_PLATFORM (see gl_test_env.hpp).
@@ -16,7 +30,13 @@ function(skin_add_test name)
   target_compile_definitions(${name} PRIVATE
     SKIN_SHARED_ASSETS="${CMAKE_SOURCE_DIR}/../shared/assets"
     SKIN_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-    SKINRENDER_EXE="$<TARGET_FILE:skinrender>")
+    SKINRENDER_EXE="${SKIN_TEST_SKINRENDER_EXE}")
+  set(cross_labels)
+  set(cross_properties)
+  if(CMAKE_CROSSCOMPILING)
+    set(cross_labels LABELS ${name})
+    set(cross_properties PROPERTIES LABELS ${name})
+  endif()
   if(T_GL)
     set(platforms egl)
     if(OSMESA_FOUND)
@@ -24,10 +44,10 @@ function(skin_add_test name)
     endif()
     foreach(p ${platforms})
       gtest_discover_tests(${name} TEST_PREFIX "${p}." PROPERTIES ENVIRONMENT
-                           "SKIN_TEST_PLATFORM=${p}" DISCOVERY_TIMEOUT 60)
+                           "SKIN_TEST_PLATFORM=${p}" ${cross_labels} DISCOVERY_TIMEOUT 60)
     endforeach()
   else()
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+    gtest_discover_tests(${name} ${cross_properties} DISCOVERY_TIMEOUT 60)
   endif()
 endfunction()
 

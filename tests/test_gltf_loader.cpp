@@ -874,7 +874,9 @@ TEST(MemoryBudget, TheDefaultIsAQuarterOfMemTotal) {
   std::uint64_t kib = 0;
   meminfo >> key >> kib;
   ASSERT_EQ(key, "MemTotal:");
-  EXPECT_EQ(*quarter, kib / 4 * 1024);
+  // Capped at SIZE_MAX / 2 where size_t is 32 bits (armhf): a quarter of 24 GiB is no size_t.
+  const std::uint64_t cap = std::numeric_limits<std::size_t>::max() / 2;
+  EXPECT_EQ(*quarter, std::min<std::uint64_t>(kib / 4 * 1024, cap));
 }
 
 TEST(MemoryBudget, ASmallFileFitsAndTheSameFileIsRefusedUnderATinyBudget) {
