@@ -129,11 +129,7 @@ verify=$(systemd-analyze verify "$unit" 2>&1) || { echo "$verify"; fail "verify"
 [ -z "$verify" ] || { echo "$verify"; fail "verify warns"; }
 
 step "skinrender selftest"
-if /usr/bin/skinrender selftest --help >/dev/null 2>&1; then
-  /usr/bin/skinrender selftest || fail "selftest"
-else
-  echo "package_test: SKIPPED: this skinrender has no selftest subcommand yet"
-fi
+/usr/bin/skinrender selftest || fail "selftest"
 cd "$source_dir"
 
 step "apt-get purge skin-es"
