@@ -73,7 +73,6 @@ class SKIN_API Scene {
   const std::vector<std::string>& warnings() const;
 
   struct Data;  // opaque
-  const Data& data() const { return *data_; }
 
  private:
   friend class Renderer;

@@ -126,7 +126,7 @@ Renderer::Renderer(const Scene& scene, const RendererOptions& options)
     HostStateScope host_state;
     impl_->caps = detectCapabilities([lookup](const char* name) { return lookup(name); });
     impl_->warnings = fitBoardToContext(&impl_->board, impl_->caps);
-    impl_->scene = std::shared_ptr<const Scene::Data>(scene.data_);
+    impl_->scene = scene.data_;
   });
 }
 
@@ -153,8 +153,8 @@ const FrameStats& Renderer::render(const FrameTarget& target, const std::optiona
     const auto start = std::chrono::steady_clock::now();
     const skin::FrameStats stats = m.renderer->renderFrame();
     m.renderer->blitFinalImage(target.framebuffer, target.x, target.y, target.width, target.height);
+    // Filled in place: the pass list and its names reuse their buffers from frame to frame.
     FrameStats& out = m.last;
-    out = FrameStats{};
     out.frame = m.frames++;
     out.gpu_ms = stats.gpu_ms;
     out.cpu_ms =
@@ -163,7 +163,11 @@ const FrameStats& Renderer::render(const FrameTarget& target, const std::optiona
     out.lod = lodName(stats.lod);
     out.light_map_reused = stats.light_map_reused;
     out.frustum_culled = stats.frustum_culled;
-    for (const PassTiming& pass : stats.passes) out.passes.push_back({pass.pass, pass.ms});
+    out.passes.resize(stats.passes.size());
+    for (std::size_t i = 0; i < stats.passes.size(); ++i) {
+      out.passes[i].pass = stats.passes[i].pass;
+      out.passes[i].ms = stats.passes[i].ms;
+    }
     return out;
   });
 }

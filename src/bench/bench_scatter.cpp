@@ -8,6 +8,7 @@
 
 #include "reference/edge_response.hpp"
 #include "reference/image_metrics.hpp"
+#include "reference/pixel_rays.hpp"
 #include "reference/texture_space_profile.hpp"
 #include "scene/skin_profile.hpp"
 #include "scene/slab_scene.hpp"
@@ -25,41 +26,6 @@ ChannelValues toChannels(const glm::dvec3& v) {
 ChannelValues toChannels(const std::array<double, 3>& v) {
   return {v[0], v[1], v[2]};
 }
-
-// Where each pixel centre's ray meets the slab's plane, as the final pass's camera sees it (the
-// same perspective and look-at the renderer builds, in double precision).
-class PixelRays {
- public:
-  PixelRays(const Camera& camera, int width, int height) : width_(width), height_(height) {
-    const glm::dmat4 view =
-        glm::lookAt(glm::dvec3(camera.position), glm::dvec3(camera.target), glm::dvec3(camera.up));
-    const glm::dmat4 projection =
-        glm::perspective(glm::radians(static_cast<double>(camera.vertical_fov_deg)),
-                         static_cast<double>(width) / height, static_cast<double>(camera.near_m),
-                         static_cast<double>(camera.far_m));
-    clip_to_world_ = glm::inverse(projection * view);
-  }
-  // The point on the plane through `point` with `normal` seen by pixel (x, row), row 0 at the
-  // top; nullopt when the ray runs parallel to it or meets it behind the camera.
-  std::optional<glm::dvec3> onPlane(int x, int row, const glm::dvec3& point,
-                                    const glm::dvec3& normal) const {
-    const double ndc_x = (x + 0.5) / width_ * 2.0 - 1.0;
-    const double ndc_y = 1.0 - (row + 0.5) / height_ * 2.0;
-    const glm::dvec4 n = clip_to_world_ * glm::dvec4(ndc_x, ndc_y, -1.0, 1.0);
-    const glm::dvec4 f = clip_to_world_ * glm::dvec4(ndc_x, ndc_y, 1.0, 1.0);
-    const glm::dvec3 origin = glm::dvec3(n) / n.w;
-    const glm::dvec3 direction = glm::dvec3(f) / f.w - origin;
-    const double denom = glm::dot(direction, normal);
-    if (!(std::abs(denom) > 1e-300)) return std::nullopt;
-    const double t = glm::dot(point - origin, normal) / denom;
-    if (!(t > 0.0)) return std::nullopt;
-    return origin + t * direction;
-  }
-
- private:
-  int width_, height_;
-  glm::dmat4 clip_to_world_{1.0};
-};
 
 // Irradiance samples across the slab's edge from a linear RGB image (3 floats per pixel, row
 // 0 at the top): the middle band of rows, where the edge crosses every row.

@@ -12,32 +12,11 @@ GLint getInt(GLenum name) {
 }
 
 // glIs* is false for a name the host deleted since: binding it would raise GL_INVALID_OPERATION
-// (framebuffers, vertex arrays), or silently create a new object (buffers, textures).
-GLuint liveOr0(GLint name, GLboolean (*is_object)(GLuint)) {
+// (framebuffers, vertex arrays), or silently create a new object (buffers, textures). Every
+// glIs* entry point has this type.
+GLuint liveOr0(GLint name, PFNGLISBUFFERPROC is_object) {
   const auto id = static_cast<GLuint>(name);
   return id != 0 && is_object(id) ? id : 0;
-}
-
-GLboolean isFramebuffer(GLuint id) {
-  return glIsFramebuffer(id);
-}
-GLboolean isRenderbuffer(GLuint id) {
-  return glIsRenderbuffer(id);
-}
-GLboolean isProgram(GLuint id) {
-  return glIsProgram(id);
-}
-GLboolean isVertexArray(GLuint id) {
-  return glIsVertexArray(id);
-}
-GLboolean isBuffer(GLuint id) {
-  return glIsBuffer(id);
-}
-GLboolean isTexture(GLuint id) {
-  return glIsTexture(id);
-}
-GLboolean isSampler(GLuint id) {
-  return glIsSampler(id);
 }
 
 }  // namespace
@@ -129,23 +108,23 @@ HostGlState HostGlState::capture() {
 }
 
 void HostGlState::restore() const {
-  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, liveOr0(draw_framebuffer_, isFramebuffer));
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, liveOr0(read_framebuffer_, isFramebuffer));
-  glBindRenderbuffer(GL_RENDERBUFFER, liveOr0(renderbuffer_, isRenderbuffer));
-  glUseProgram(liveOr0(program_, isProgram));
-  glBindVertexArray(liveOr0(vertex_array_, isVertexArray));
-  glBindBuffer(GL_ARRAY_BUFFER, liveOr0(array_buffer_, isBuffer));
-  glBindBuffer(GL_PIXEL_PACK_BUFFER, liveOr0(pixel_pack_buffer_, isBuffer));
-  glBindBuffer(GL_PIXEL_UNPACK_BUFFER, liveOr0(pixel_unpack_buffer_, isBuffer));
-  glBindBuffer(GL_UNIFORM_BUFFER, liveOr0(uniform_buffer_, isBuffer));
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, liveOr0(draw_framebuffer_, glad_glIsFramebuffer));
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, liveOr0(read_framebuffer_, glad_glIsFramebuffer));
+  glBindRenderbuffer(GL_RENDERBUFFER, liveOr0(renderbuffer_, glad_glIsRenderbuffer));
+  glUseProgram(liveOr0(program_, glad_glIsProgram));
+  glBindVertexArray(liveOr0(vertex_array_, glad_glIsVertexArray));
+  glBindBuffer(GL_ARRAY_BUFFER, liveOr0(array_buffer_, glad_glIsBuffer));
+  glBindBuffer(GL_PIXEL_PACK_BUFFER, liveOr0(pixel_pack_buffer_, glad_glIsBuffer));
+  glBindBuffer(GL_PIXEL_UNPACK_BUFFER, liveOr0(pixel_unpack_buffer_, glad_glIsBuffer));
+  glBindBuffer(GL_UNIFORM_BUFFER, liveOr0(uniform_buffer_, glad_glIsBuffer));
   for (std::size_t i = 0; i < units_.size(); ++i) {
     glActiveTexture(static_cast<GLenum>(GL_TEXTURE0 + i));
     const Unit& u = units_[i];
-    glBindTexture(GL_TEXTURE_2D, liveOr0(u.texture_2d, isTexture));
-    glBindTexture(GL_TEXTURE_3D, liveOr0(u.texture_3d, isTexture));
-    glBindTexture(GL_TEXTURE_2D_ARRAY, liveOr0(u.texture_2d_array, isTexture));
-    glBindTexture(GL_TEXTURE_CUBE_MAP, liveOr0(u.texture_cube, isTexture));
-    glBindSampler(static_cast<GLuint>(i), liveOr0(u.sampler, isSampler));
+    glBindTexture(GL_TEXTURE_2D, liveOr0(u.texture_2d, glad_glIsTexture));
+    glBindTexture(GL_TEXTURE_3D, liveOr0(u.texture_3d, glad_glIsTexture));
+    glBindTexture(GL_TEXTURE_2D_ARRAY, liveOr0(u.texture_2d_array, glad_glIsTexture));
+    glBindTexture(GL_TEXTURE_CUBE_MAP, liveOr0(u.texture_cube, glad_glIsTexture));
+    glBindSampler(static_cast<GLuint>(i), liveOr0(u.sampler, glad_glIsSampler));
   }
   glActiveTexture(static_cast<GLenum>(active_texture_));
   glViewport(viewport_[0], viewport_[1], viewport_[2], viewport_[3]);

@@ -12,6 +12,7 @@
 #include "base/tone_map.hpp"
 #include "gl/texture.hpp"
 #include "reference/edge_response.hpp"
+#include "reference/pixel_rays.hpp"
 #include "reference/shadow_visibility.hpp"
 #include "render/camera_rig.hpp"
 #include "render/renderer.hpp"
@@ -44,33 +45,6 @@ constexpr int kSlabMaxShadowMap = 2048;
 std::string sizeText(int width, int height) {
   return std::to_string(width) + "x" + std::to_string(height);
 }
-
-// Where each pixel centre's ray starts and points, as the final pass's camera sees it (the
-// perspective and look-at the renderer builds, in double precision); row 0 at the top.
-class PixelRays {
- public:
-  PixelRays(const Camera& camera, int width, int height) : width_(width), height_(height) {
-    const glm::dmat4 view =
-        glm::lookAt(glm::dvec3(camera.position), glm::dvec3(camera.target), glm::dvec3(camera.up));
-    const glm::dmat4 projection =
-        glm::perspective(glm::radians(static_cast<double>(camera.vertical_fov_deg)),
-                         static_cast<double>(width) / height, static_cast<double>(camera.near_m),
-                         static_cast<double>(camera.far_m));
-    clip_to_world_ = glm::inverse(projection * view);
-  }
-  void ray(int x, int row, glm::dvec3* origin, glm::dvec3* direction) const {
-    const double ndc_x = (x + 0.5) / width_ * 2.0 - 1.0;
-    const double ndc_y = 1.0 - (row + 0.5) / height_ * 2.0;
-    const glm::dvec4 n = clip_to_world_ * glm::dvec4(ndc_x, ndc_y, -1.0, 1.0);
-    const glm::dvec4 f = clip_to_world_ * glm::dvec4(ndc_x, ndc_y, 1.0, 1.0);
-    *origin = glm::dvec3(n) / n.w;
-    *direction = glm::normalize(glm::dvec3(f) / f.w - *origin);
-  }
-
- private:
-  int width_, height_;
-  glm::dmat4 clip_to_world_{1.0};
-};
 
 // The nearest hit of a ray with the sphere about the origin, if any.
 std::optional<glm::dvec3> hitSphere(const glm::dvec3& origin, const glm::dvec3& direction,
