@@ -18,8 +18,18 @@ out vec4 o_unused;
 void main() {
   vec3 to_camera = u_camera_position_head - v_position_head;
   // Unnormalised is enough for the sign test; the margin needs the cosine, so normalise.
-  float facing = dot(normalize(v_normal), normalize(to_camera));
-  // NaN normals fail the comparison and are culled (they would shade nothing useful).
-  if (!(facing > -u_cull_margin)) discard;
+  vec3 view_direction = normalize(to_camera);
+  float facing = dot(normalize(v_normal), view_direction);
+  // The final pass shows a triangle by its own plane, not by its interpolated normal: near the
+  // silhouette a triangle can face the camera while its smooth normal faces away by more than the
+  // margin, and the final image (most of all its MSAA samples, which reach the silhouette's thin
+  // triangles) would read texels this pass dropped. So a texel is also kept while its triangle's
+  // plane faces the camera. Here the position is affine in window x, y (texture space), so its
+  // derivatives span the triangle's plane; the smooth normal picks the outward side.
+  vec3 face_normal = cross(dFdx(v_position_head), dFdy(v_position_head));
+  if (dot(face_normal, v_normal) < 0.0) face_normal = -face_normal;
+  float face_facing = dot(normalize(face_normal), view_direction);
+  // NaN normals (and degenerate triangles' zero planes) fail both comparisons and are culled.
+  if (!(facing > -u_cull_margin) && !(face_facing > -u_cull_margin)) discard;
   o_unused = vec4(0.0);
 }

@@ -66,8 +66,8 @@ uniform float u_alpha_cutoff;
 in vec3 v_position_head;
 in vec3 v_normal;
 in vec4 v_tangent;
-in vec2 v_uv0;
-in vec2 v_light_map_uv;
+centroid in vec2 v_uv0;
+centroid in vec2 v_light_map_uv;
 in vec4 v_shadow_coord;
 
 out vec4 o_color;

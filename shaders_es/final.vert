@@ -17,8 +17,8 @@ uniform float u_shadow_normal_offset;
 out vec3 v_position_head;
 out vec3 v_normal;
 out vec4 v_tangent;
-out vec2 v_uv0;
-out vec2 v_light_map_uv;
+centroid out vec2 v_uv0;
+centroid out vec2 v_light_map_uv;
 out vec4 v_shadow_coord;
 
 void main() {

@@ -85,26 +85,52 @@ TEST_F(CullingTest, FrontViewKeepsAboutTheFrontHalfAndTheMaskAgreesWithTheStats)
   EXPECT_NEAR(r.cullMaskCoverage(), stats.texel_fraction, 0.05);
 }
 
+struct ImageAgreement {
+  double mean_levels = 0.0;  // mean |culled - unculled| over every channel value
+  int outliers = 0;          // channel values off by more than 6 levels
+};
+
 TEST_F(CullingTest, CulledAndUnculledFinalImagesAgree) {
-  // Every texel visible in the final image was refreshed this frame.
-  for (double orbit : {0.0, 90.0, 180.0}) {
-    Renderer culled(caps(), head(), settings(true));
-    Renderer full(caps(), head(), settings(false));
+  // Every texel visible in the final image was refreshed this frame, single-sampled and with
+  // MSAA (whose samples reach the silhouette's thin triangles, shaded at the pixel centre: the
+  // final pass reads the light map at centroid-interpolated UVs, and the cull keeps a triangle's
+  // texels while its plane faces the camera, not only while its smooth normals do).
+  auto agreement = [&](int msaa_samples, double orbit) {
+    RenderSettings culled_settings = settings(true);
+    RenderSettings full_settings = settings(false);
+    culled_settings.msaa_samples = full_settings.msaa_samples = msaa_samples;
+    Renderer culled(caps(), head(), culled_settings);
+    Renderer full(caps(), head(), full_settings);
     place(culled, 0.6, orbit);
     place(full, 0.6, orbit);
     culled.renderFrame();
     full.renderFrame();
     const auto a = culled.finalImageRgba8();
     const auto b = full.finalImageRgba8();
+    ImageAgreement result;
     double sum = 0;
-    int big = 0;
     for (std::size_t i = 0; i < a.size(); ++i) {
       const int d = std::abs(a[i] - b[i]);
       sum += d;
-      big += d > 6;
+      result.outliers += d > 6;
     }
-    EXPECT_LT(sum / a.size(), 0.1) << "orbit " << orbit;
-    EXPECT_LT(big, 20) << "orbit " << orbit;
+    result.mean_levels = sum / a.size();
+    return result;
+  };
+  // Bounds (llvmpipe, this head at 200x120, light map 256; worst of the three views):
+  // single-sampled 1 outlier (14 at the side view before the plane test), mean 0.0006 levels;
+  // 4x MSAA 63 outliers and mean 0.017 (133 and 0.039 before both changes). What MSAA still
+  // shows is at the silhouette, darker when culled: the blur there misses light from texels past
+  // the cull margin (a margin of 0.2 instead of 0.05 brings it to about 20, at the cost of the
+  // texels it keeps).
+  for (double orbit : {0.0, 90.0, 180.0}) {
+    const ImageAgreement single = agreement(1, orbit);
+    EXPECT_LT(single.mean_levels, 0.01) << "orbit " << orbit;
+    EXPECT_LT(single.outliers, 5) << "orbit " << orbit;
+    if (caps().max_samples < 4) continue;
+    const ImageAgreement msaa = agreement(4, orbit);
+    EXPECT_LT(msaa.mean_levels, 0.025) << "4x MSAA, orbit " << orbit;
+    EXPECT_LT(msaa.outliers, 80) << "4x MSAA, orbit " << orbit;
   }
 }
 

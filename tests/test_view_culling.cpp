@@ -205,6 +205,26 @@ TEST(ViewCullingFacingTriangles, OneVertexThatCanFaceTheCameraKeepsItsTriangle) 
   EXPECT_EQ(selector.select(mesh, {}, {0, 0, 10}, 0.05f).size(), 0u);
 }
 
+TEST(ViewCullingFacingTriangles, APlaneThatFacesTheCameraKeepsItsTriangleWhateverItsNormals) {
+  // A silhouette triangle of a coarse mesh: its plane faces the camera a little (cos 0.1),
+  // while its smooth normals (averaged with the faces behind the silhouette, still on the
+  // outward side of the plane) face away by more than the margin and slack (cos -0.45). The
+  // final pass shows it by its plane, so its texels must be kept.
+  const glm::vec3 camera(0, 0, 1e5f);
+  const glm::vec3 away = glm::normalize(glm::vec3(1.0f, 0.0f, -0.5f));
+  Mesh mesh = quad(glm::normalize(glm::vec3(1.0f, 0.0f, 0.1f)));
+  mesh.normals.assign(4, away);
+  FacingTriangleSelector selector;
+  EXPECT_EQ(selector.select(mesh, {}, camera, 0.05f).size(), 6u);
+  // The winding does not matter: the normals pick the side (reversed triangles, same result).
+  Mesh reversed = mesh;
+  reversed.indices = {0, 2, 1, 0, 3, 2};
+  EXPECT_EQ(selector.select(reversed, {}, camera, 0.05f).size(), 6u);
+  // Plane and normals both facing away: dropped.
+  Mesh behind = quad(away);
+  EXPECT_EQ(selector.select(behind, {}, camera, 0.05f).size(), 0u);
+}
+
 TEST(ViewCullingFacingTriangles, TrianglesIndexingPastTheMeshAreLeftOut) {
   Mesh mesh = quad({0, 0, 1});
   mesh.indices.insert(mesh.indices.end(), {0, 2, 4});

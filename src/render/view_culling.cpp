@@ -59,6 +59,36 @@ HeadView viewOfHead(const glm::dmat4& head_view_projection, const glm::dvec3& ca
   return view;
 }
 
+namespace {
+
+// Whether the triangle's own plane (the side its vertex normals point to) faces the camera by
+// more than `keep_above` at one of its corners: the cull pass keeps such texels (cull.frag), as
+// the final pass shows a triangle by its plane even where its smooth normals face away.
+bool planeCanFaceCamera(const Mesh& mesh, const MeshPlacement& placement,
+                        const glm::vec3& camera_position_head, float keep_above, std::uint32_t a,
+                        std::uint32_t b, std::uint32_t c) {
+  const std::uint32_t corners[3] = {a, b, c};
+  glm::vec3 p[3];
+  glm::vec3 normal_sum(0.0f);
+  for (int k = 0; k < 3; ++k) {
+    p[k] = glm::vec3(placement.object_to_head * glm::vec4(mesh.positions[corners[k]], 1.0f));
+    const glm::vec3 normal =
+        corners[k] < mesh.normals.size() ? mesh.normals[corners[k]] : glm::vec3(0, 0, 1);
+    normal_sum += placement.normal_matrix * normal;
+  }
+  glm::vec3 plane = glm::cross(p[1] - p[0], p[2] - p[0]);
+  if (glm::dot(plane, normal_sum) < 0.0f) plane = -plane;
+  const float length = glm::length(plane);
+  if (!(length > 0.0f)) return false;  // degenerate: no texels
+  for (const glm::vec3& corner : p) {
+    const float cosine = glm::dot(plane / length, glm::normalize(camera_position_head - corner));
+    if (cosine > keep_above) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
 const std::vector<std::uint32_t>& FacingTriangleSelector::select(
     const Mesh& mesh, const MeshPlacement& placement, const glm::vec3& camera_position_head,
     float cull_margin, const std::vector<char>& thin) {
@@ -77,7 +107,8 @@ const std::vector<std::uint32_t>& FacingTriangleSelector::select(
   for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
     const std::uint32_t a = mesh.indices[t], b = mesh.indices[t + 1], c = mesh.indices[t + 2];
     if (a >= n || b >= n || c >= n) continue;  // never index past the mesh
-    if (vertex_facing_[a] || vertex_facing_[b] || vertex_facing_[c]) {
+    if (vertex_facing_[a] || vertex_facing_[b] || vertex_facing_[c] ||
+        planeCanFaceCamera(mesh, placement, camera_position_head, keep_above, a, b, c)) {
       indices_.insert(indices_.end(), {a, b, c});
     }
   }

@@ -392,9 +392,9 @@ std::vector<CheckResult> checkCulledAgainstUnculled(const GlCapabilities& caps,
   const Scene head = selftestHeadScene();
   RenderSettings settings = headSettings(preset);
   settings.technique = Technique::kTextureSpace;
-  // Single-sampled, as test_culling_lod measures its bounds. With the board's 4x MSAA the two
-  // differ at the side view's silhouette (llvmpipe: 130-160 values off by more than 6 levels,
-  // mean still below 0.1), beyond a bound the suite never set for MSAA.
+  // Single-sampled, the bound below. With the board's 4x MSAA the two differ at the silhouette
+  // (llvmpipe: about 60 values off by more than 6 levels, mean below 0.02), where the blur misses
+  // light from past the cull margin; test_culling_lod bounds that case on its own.
   settings.msaa_samples = 1;
   std::vector<CheckResult> worst;
   for (double orbit : {0.0, 90.0, 180.0}) {
