@@ -5,7 +5,10 @@
 #                                           (compiled in), then the copies in the binary
 #   lib/systemd/system/skinrender-kiosk.service   ExecStart configured to bin/ of this prefix
 #   lib/udev/rules.d/60-skin-es-gpio.rules  /dev/gpiochip* to the kiosk's group
-#   share/doc/skin-es/LICENSE
+#   share/doc/skin-es/copyright, changelog.gz   LICENSE, and packaging/debian/changelog
+# Those are the `runtime` component, the skin-es package; the library, headers, CMake package and
+# .pc (cmake/skin_library.cmake) are the `dev` component, the skin-es-dev package, so a board
+# image carries the program without a static library and headers it never links.
 # The unit and the compiled-in boards folder name the configured prefix, so a package is built
 # from a tree configured with CMAKE_INSTALL_PREFIX=/usr (scripts/package_test.sh does that);
 # cpack refuses a tree configured for another prefix.
@@ -39,40 +42,90 @@ if(TARGET test_kms_unit)
 endif()
 
 # --- Install rules --------------------------------------------------------------------------
-install(TARGETS skinrender RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS skinrender RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
 install(FILES ${SKIN_BOARD_CONFIGS} ${CMAKE_SOURCE_DIR}/board_configs/README.md
-        DESTINATION ${CMAKE_INSTALL_DATADIR}/skin-es/boards)
-install(FILES ${SKIN_KIOSK_UNIT} DESTINATION ${SKIN_SYSTEMD_UNIT_DIR})
-install(FILES ${CMAKE_SOURCE_DIR}/packaging/60-skin-es-gpio.rules DESTINATION ${SKIN_UDEV_RULES_DIR})
-install(FILES ${CMAKE_SOURCE_DIR}/LICENSE DESTINATION ${CMAKE_INSTALL_DOCDIR})
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/skin-es/boards COMPONENT runtime)
+install(FILES ${SKIN_KIOSK_UNIT} DESTINATION ${SKIN_SYSTEMD_UNIT_DIR} COMPONENT runtime)
+install(FILES ${CMAKE_SOURCE_DIR}/packaging/60-skin-es-gpio.rules DESTINATION ${SKIN_UDEV_RULES_DIR}
+        COMPONENT runtime)
+# Debian policy: each package has its own doc folder with the licence as `copyright` and, for a
+# native package, the changelog gzipped (-n: no name or time stamp, so builds are reproducible).
+# The changelog's top entry must be this version: a release bumps both.
+set(skin_changelog ${CMAKE_SOURCE_DIR}/packaging/debian/changelog)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${skin_changelog})
+file(STRINGS ${skin_changelog} skin_changelog_top LIMIT_COUNT 1)
+if(NOT skin_changelog_top MATCHES "^skin-es \\(${PROJECT_VERSION}\\) ")
+  message(FATAL_ERROR "skin-es: packaging/debian/changelog starts with '${skin_changelog_top}', "
+                      "not version ${PROJECT_VERSION} of project(): add its entry")
+endif()
+set(skin_changelog_gz ${CMAKE_BINARY_DIR}/package/changelog.gz)
+file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/package)
+execute_process(COMMAND gzip -9nc ${skin_changelog} OUTPUT_FILE ${skin_changelog_gz}
+                COMMAND_ERROR_IS_FATAL ANY)
+foreach(component runtime dev)
+  set(package skin-es)
+  if(component STREQUAL "dev")
+    set(package skin-es-dev)
+  endif()
+  install(FILES ${CMAKE_SOURCE_DIR}/LICENSE DESTINATION ${CMAKE_INSTALL_DATAROOTDIR}/doc/${package}
+          RENAME copyright COMPONENT ${component})
+  install(FILES ${skin_changelog_gz} DESTINATION ${CMAKE_INSTALL_DATAROOTDIR}/doc/${package}
+          COMPONENT ${component})
+endforeach()
 
-# --- The Debian package ---------------------------------------------------------------------
+# --- The Debian packages: skin-es (runtime) and skin-es-dev (dev) ---------------------------
 set(CPACK_GENERATOR DEB)
 set(CPACK_PACKAGE_NAME skin-es)
 set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
 set(CPACK_PACKAGE_VENDOR "the skin-es authors")
-set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
-    "texture-space skin rendering on OpenGL ES 3 for kiosk displays and headless EGL")
+# Each package's description starts with its own summary line (CPack prepends
+# CPACK_PACKAGE_DESCRIPTION_SUMMARY to every component's when it is set, so it is not).
+set(skin_summary "texture-space skin rendering on OpenGL ES 3 for kiosk displays and headless EGL")
 set(CPACK_RESOURCE_FILE_LICENSE ${CMAKE_SOURCE_DIR}/LICENSE)
 set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
 set(CPACK_STRIP_FILES ON)
-set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)  # skin-es_<version>_<arch>.deb
-set(CPACK_DEBIAN_PACKAGE_MAINTAINER "skin-es maintainers <maintainers@users.noreply.skines.example>")
-set(CPACK_DEBIAN_PACKAGE_SECTION graphics)
+set(CPACK_DEB_COMPONENT_INSTALL ON)
+set(CPACK_COMPONENTS_ALL runtime dev)
+set(CPACK_COMPONENTS_GROUPING IGNORE)  # one package per component
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)  # skin-es_<version>_<arch>.deb, skin-es-dev_...
+# Whoever builds the packages for a site or a board vendor names themselves here.
+set(SKIN_DEB_MAINTAINER "skin-es maintainers <skin-es@example.org>" CACHE STRING
+    "Maintainer field of the .debs (Name <email>)")
+set(CPACK_DEBIAN_PACKAGE_MAINTAINER "${SKIN_DEB_MAINTAINER}")
 set(CPACK_DEBIAN_PACKAGE_PRIORITY optional)
-# The body under the summary line (CPack indents each line by one space).
-set(CPACK_DEBIAN_PACKAGE_DESCRIPTION
-    "skinrender renders a lit, subsurface-scattered head (texture-space diffusion) on a\nheadless EGL or OSMesa context or full screen on a board's display through DRM/KMS.\nThe package ships the board configs, the skinrender-kiosk systemd unit (not enabled), a\nudev rule giving the kiosk's group the GPIO chips, and creates the skin-es system user.")
+
+set(CPACK_DEBIAN_RUNTIME_PACKAGE_NAME skin-es)
+set(CPACK_DEBIAN_RUNTIME_PACKAGE_SECTION graphics)
+# CPack indents each line under the first by one space.
+# Lines of at most 79 characters after that space (lintian).
+set(CPACK_DEBIAN_RUNTIME_DESCRIPTION
+    "${skin_summary}\nskinrender renders a lit, subsurface-scattered head (texture-space\ndiffusion) on a headless EGL or OSMesa context, or full screen on a board's\ndisplay through DRM/KMS. The package ships the board configs, the\nskinrender-kiosk systemd unit (not enabled) and a udev rule giving the kiosk's\ngroup the GPIO chips, and creates the skin-es system user.")
 # Depends from the ELF files' needed libraries (dpkg-shlibdeps, from dpkg-dev), plus what the
 # maintainer scripts call. Mesa's drivers are loaded with dlopen(), which shlibdeps cannot see:
 # recommended, since a board with a vendor EGL (Jetson) does not need them.
-set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
-set(CPACK_DEBIAN_PACKAGE_DEPENDS "adduser")
-set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "libgl1-mesa-dri")
-set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA
+set(CPACK_DEBIAN_RUNTIME_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_RUNTIME_PACKAGE_DEPENDS "adduser, init-system-helpers (>= 1.54~)")
+set(CPACK_DEBIAN_RUNTIME_PACKAGE_RECOMMENDS "libgl1-mesa-dri")
+set(CPACK_DEBIAN_RUNTIME_PACKAGE_CONTROL_EXTRA
     ${CMAKE_SOURCE_DIR}/packaging/debian/postinst ${CMAKE_SOURCE_DIR}/packaging/debian/prerm
     ${CMAKE_SOURCE_DIR}/packaging/debian/postrm)
-set(CPACK_DEBIAN_PACKAGE_CONTROL_STRICT_PERMISSION TRUE)
+set(CPACK_DEBIAN_RUNTIME_PACKAGE_CONTROL_STRICT_PERMISSION TRUE)
+
+# The library for programs that embed the module (find_package(skin-es), pkg-config skin-es):
+# it needs the -dev packages of what skin-es.pc requires, and pkg-config, which
+# skin-esConfig.cmake calls. A shared build's library is in skin-es, so -dev then needs it.
+set(CPACK_DEBIAN_DEV_PACKAGE_NAME skin-es-dev)
+set(CPACK_DEBIAN_DEV_PACKAGE_SECTION libdevel)
+set(CPACK_DEBIAN_DEV_DESCRIPTION
+    "texture-space skin rendering on OpenGL ES 3: development files\nThe skin-es library (include/skin/skin.hpp): a program that owns a GLES 3\ncontext asks it to draw a skin head into its framebuffer. Headers, the\nlibrary, the CMake package (find_package(skin-es), target skin-es::skin) and\nskin-es.pc.")
+list(JOIN SKIN_LIBRARY_DEB_DEV_PACKAGES ", " skin_dev_depends)
+string(APPEND skin_dev_depends ", pkgconf | pkg-config")
+if(SKIN_SHARED_LIBRARY)
+  string(APPEND skin_dev_depends ", skin-es (= ${PROJECT_VERSION})")
+  set(CPACK_DEBIAN_DEV_PACKAGE_SHLIBDEPS ON)
+endif()
+set(CPACK_DEBIAN_DEV_PACKAGE_DEPENDS "${skin_dev_depends}")
+
 # Read back by cmake/packaging_check.cmake when cpack runs.
 set(CPACK_SKIN_CONFIGURED_PREFIX ${CMAKE_INSTALL_PREFIX})
 set(CPACK_PROJECT_CONFIG_FILE ${CMAKE_SOURCE_DIR}/cmake/packaging_check.cmake)

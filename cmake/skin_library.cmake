@@ -29,12 +29,17 @@ target_include_directories(skin_api PUBLIC ${CMAKE_SOURCE_DIR}/include ${SKIN_PU
 
 # What the library needs of the system, for its users' link line: skin-esConfig.cmake finds
 # them again, skin-es.pc requires them.
+# SKIN_LIBRARY_DEB_DEV_PACKAGES: the Debian packages holding those .pc files (skin-es-dev's
+# Depends, cmake/packaging.cmake).
 set(SKIN_LIBRARY_PKG_MODULES egl tinygltf)
+set(SKIN_LIBRARY_DEB_DEV_PACKAGES libegl-dev libtinygltf-dev)
 if(TARGET PkgConfig::GPIOD)
   list(APPEND SKIN_LIBRARY_PKG_MODULES libgpiod)
+  list(APPEND SKIN_LIBRARY_DEB_DEV_PACKAGES libgpiod-dev)
 endif()
 if(OSMESA_FOUND)
   list(APPEND SKIN_LIBRARY_PKG_MODULES osmesa)
+  list(APPEND SKIN_LIBRARY_DEB_DEV_PACKAGES libosmesa6-dev)
 endif()
 set(SKIN_LIBRARY_SYSTEM_LIBS PkgConfig::EGL TinyGLTF::TinyGLTF Threads::Threads ${CMAKE_DL_LIBS})
 if(TARGET PkgConfig::GPIOD)
@@ -105,6 +110,13 @@ if(SKIN_SHARED_LIBRARY)
                                   NAMELINK_COMPONENT dev)
 else()
   install(FILES ${SKIN_LIBRARY_FILE} DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT dev)
+  # install(FILES) is never stripped, so `cmake --install --strip` and cpack (CPACK_STRIP_FILES)
+  # strip the archive's debug sections here, as Debian's dh_strip does for a -dev package's .a.
+  install(CODE "if(CMAKE_INSTALL_DO_STRIP)
+    execute_process(COMMAND \"${CMAKE_STRIP}\" --strip-debug
+      \"\$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_LIBDIR}/${SKIN_LIBRARY_FILE_NAME}\"
+      COMMAND_ERROR_IS_FATAL ANY)
+  endif()" COMPONENT dev)
 endif()
 set(SKIN_PACKAGE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/skin-es)
 configure_package_config_file(${CMAKE_SOURCE_DIR}/cmake/skin-esConfig.cmake.in

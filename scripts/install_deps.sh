@@ -13,6 +13,7 @@ packages=(
   libudev-dev                                           # kiosk: hotplug events (optional at build)
   systemd                                               # systemd-analyze verify of the kiosk unit
   dpkg-dev                                              # cpack -G DEB: dpkg-shlibdeps
+  lintian                                               # scripts/package_test.sh checks the .debs
   python3-glad                                          # GL loader generator
   libgtest-dev
   python3-matplotlib python3-numpy                      # scripts/make_readme_pictures.sh

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
-# Builds the skin-es .deb from a configured build tree, installs it as a board image would
-# (apt-get install ./skin-es_*.deb, as root), checks what it installed and runs it from there,
-# then purges it and checks that nothing is left. Usage: scripts/package_test.sh [BUILD_DIR]
+# Builds the two .debs from a configured build tree (skin-es: the program, boards, unit and udev
+# rule; skin-es-dev: the library, headers, CMake package and .pc), installs skin-es as a board
+# image would (apt-get install ./skin-es_*.deb, as root), checks what it installed and runs it
+# from there, installs skin-es-dev and builds and runs examples/embed_head against /usr, then
+# purges both and checks that nothing is left. Usage: scripts/package_test.sh [BUILD_DIR]
 # (default build-test, the tree scripts/test.sh builds). The package installs to /usr, so a tree
 # configured for another prefix is reconfigured with CMAKE_INSTALL_PREFIX=/usr first (the unit's
 # ExecStart and the boards folder compiled into skinrender name the prefix; only
@@ -24,7 +26,9 @@ installed=false
 cleanup() {
   # A failed run must not leave the package on the machine (later test runs would find its
   # boards folder).
-  if $installed; then DEBIAN_FRONTEND=noninteractive apt-get purge -y -qq skin-es >/dev/null 2>&1 || true; fi
+  if $installed; then
+    DEBIAN_FRONTEND=noninteractive apt-get purge -y -qq skin-es skin-es-dev >/dev/null 2>&1 || true
+  fi
   rm -rf "$work"
 }
 trap cleanup EXIT
@@ -64,18 +68,44 @@ fi
 cmake --build "$build_dir" -j"$(nproc)" >/dev/null
 
 step "cpack -G DEB"
-rm -f "$build_dir"/skin-es_*.deb
+rm -f "$build_dir"/skin-es_*.deb "$build_dir"/skin-es-dev_*.deb
 (cd "$build_dir" && cpack -G DEB >"$work/cpack.log" 2>&1) || { cat "$work/cpack.log"; fail "cpack"; }
 debs=("$build_dir"/skin-es_*.deb)
 if [ ${#debs[@]} -ne 1 ] || [ ! -f "${debs[0]}" ]; then fail "expected one skin-es_*.deb in $build_dir"; fi
 deb=${debs[0]}
-echo "package_test: $(basename "$deb") ($(du -h "$deb" | cut -f1))"
-dpkg-deb -f "$deb" Package Version Architecture Depends Recommends
+dev_debs=("$build_dir"/skin-es-dev_*.deb)
+if [ ${#dev_debs[@]} -ne 1 ] || [ ! -f "${dev_debs[0]}" ]; then
+  fail "expected one skin-es-dev_*.deb in $build_dir"
+fi
+dev_deb=${dev_debs[0]}
+for d in "$deb" "$dev_deb"; do
+  echo "package_test: $(basename "$d") ($(du -h "$d" | cut -f1))"
+  dpkg-deb -f "$d" Package Version Architecture Section Depends Recommends
+done
+# The split: the board image's package holds no headers or static library, -dev holds them.
+# (The listings are taken whole first: `dpkg-deb -c | grep -q` under pipefail fails when grep
+# exits early and dpkg-deb, still writing, dies of SIGPIPE.)
+runtime_files=$(dpkg-deb -c "$deb")
+dev_files=$(dpkg-deb -c "$dev_deb")
+grep -E '/usr/include/|\.a$|/cmake/|\.pc$' <<<"$runtime_files" && fail "skin-es holds development files"
+for f in ./usr/include/skin/skin.hpp ./usr/include/skin/version.hpp ./usr/include/skin/export.hpp \
+  ./usr/lib/"$(dpkg-architecture -qDEB_HOST_MULTIARCH)"/pkgconfig/skin-es.pc \
+  ./usr/share/doc/skin-es-dev/copyright ./usr/share/doc/skin-es-dev/changelog.gz; do
+  grep -q " $f\$" <<<"$dev_files" || fail "skin-es-dev lacks $f"
+done
+grep -qE '/libskin-es\.(a|so)$' <<<"$dev_files" || fail "skin-es-dev lacks the library"
+grep -q '/cmake/skin-es/skin-esConfig.cmake$' <<<"$dev_files" || fail "skin-es-dev lacks skin-esConfig.cmake"
+
+step "lintian"
+# Errors fail; warnings are printed (today one: skinrender has no manual page).
+lintian --fail-on error "$deb" "$dev_deb" || fail "lintian reports errors"
 
 step "apt-get install ./$(basename "$deb")"
-if dpkg-query -W -f='${Status}' skin-es 2>/dev/null | grep -q "install ok installed"; then
-  fail "skin-es is already installed on this machine; purge it first"
-fi
+for p in skin-es skin-es-dev; do
+  if dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    fail "$p is already installed on this machine; purge it first"
+  fi
+done
 cp "$deb" "$work/"
 installed=true
 (cd "$work" && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "./$(basename "$deb")" \
@@ -85,7 +115,7 @@ step "installed files and user"
 unit=/usr/lib/systemd/system/skinrender-kiosk.service
 for f in /usr/bin/skinrender "$unit" /usr/lib/udev/rules.d/60-skin-es-gpio.rules \
   /usr/share/skin-es/boards/generic-mesa.json /usr/share/skin-es/boards/README.md \
-  /usr/share/doc/skin-es/LICENSE; do
+  /usr/share/doc/skin-es/copyright /usr/share/doc/skin-es/changelog.gz; do
   [ -f "$f" ] || fail "$f is missing"
 done
 [ -x /usr/bin/skinrender ] || fail "/usr/bin/skinrender is not executable"
@@ -132,13 +162,32 @@ step "skinrender selftest"
 /usr/bin/skinrender selftest || fail "selftest"
 cd "$source_dir"
 
-step "apt-get purge skin-es"
-DEBIAN_FRONTEND=noninteractive apt-get purge -y -qq skin-es >"$work/purge.log" 2>&1 ||
+step "apt-get install ./$(basename "$dev_deb")"
+cp "$dev_deb" "$work/"
+(cd "$work" && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "./$(basename "$dev_deb")" \
+  >"$work/apt-dev.log" 2>&1) || { cat "$work/apt-dev.log"; fail "apt-get install skin-es-dev"; }
+
+step "examples/embed_head against /usr (find_package)"
+cmake -S "$source_dir/examples/embed_head" -B "$work/example" -DCMAKE_BUILD_TYPE=Release \
+  >"$work/example.log" 2>&1 || { cat "$work/example.log"; fail "configure the example"; }
+grep -q "skin-es_DIR:PATH=/usr/lib/" "$work/example/CMakeCache.txt" ||
+  fail "the example did not find skin-es under /usr/lib"
+cmake --build "$work/example" -j"$(nproc)" >>"$work/example.log" 2>&1 ||
+  { cat "$work/example.log"; fail "build the example"; }
+"$work/example/embed_head" "$work/embed.ppm" >"$work/embed.log" 2>&1 ||
+  { cat "$work/embed.log"; fail "run the example"; }
+tail -n 1 "$work/embed.log"
+
+step "apt-get purge skin-es skin-es-dev"
+DEBIAN_FRONTEND=noninteractive apt-get purge -y -qq skin-es skin-es-dev >"$work/purge.log" 2>&1 ||
   { cat "$work/purge.log"; fail "apt-get purge"; }
 installed=false
-dpkg-query -W -f='${Status}' skin-es 2>/dev/null | grep -q "installed" && fail "skin-es is still installed"
+for p in skin-es skin-es-dev; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "installed" && fail "$p is still installed"
+done
 for f in /usr/bin/skinrender "$unit" /usr/lib/udev/rules.d/60-skin-es-gpio.rules \
-  /usr/share/skin-es /usr/share/doc/skin-es; do
+  /usr/share/skin-es /usr/share/doc/skin-es /usr/include/skin /usr/share/doc/skin-es-dev \
+  /usr/lib/"$(dpkg-architecture -qDEB_HOST_MULTIARCH)"/cmake/skin-es; do
   [ ! -e "$f" ] || fail "$f is left after purge"
 done
 getent passwd skin-es >/dev/null && fail "the skin-es user is left after purge"
