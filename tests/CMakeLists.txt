@@ -15,6 +15,11 @@ if(CMAKE_CROSSCOMPILING AND CMAKE_CROSSCOMPILING_EMULATOR)
                         WORLD_READ WORLD_EXECUTE)
 endif()
 
+# Tests see only the boards built into the binaries (and the folders a test names itself), not
+# /etc/skin-es/boards or an installed data folder this machine may have: a site's edited rpi5.json
+# must not change what the suite checks. Tests of the search itself set or unset the variable.
+set(SKIN_TEST_BOARD_PATH "SKIN_BOARD_PATH=set:")
+
 # skin_add_test(NAME SOURCES ... LIBS ... [GL])
 # GL tests run once per headless platform: EGL always, OSMesa when it was built. The platform
 # reaches the test through SKIN_TEST_PLATFORM (see gl_test_env.hpp).
@@ -32,10 +37,8 @@ function(skin_add_test name)
     SKIN_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     SKINRENDER_EXE="${SKIN_TEST_SKINRENDER_EXE}")
   set(cross_labels)
-  set(cross_properties)
   if(CMAKE_CROSSCOMPILING)
     set(cross_labels LABELS ${name})
-    set(cross_properties PROPERTIES LABELS ${name})
   endif()
   if(T_GL)
     set(platforms egl)
@@ -44,10 +47,12 @@ function(skin_add_test name)
     endif()
     foreach(p ${platforms})
       gtest_discover_tests(${name} TEST_PREFIX "${p}." PROPERTIES ENVIRONMENT
-                           "SKIN_TEST_PLATFORM=${p}" ${cross_labels} DISCOVERY_TIMEOUT 60)
+                           "SKIN_TEST_PLATFORM=${p}" ENVIRONMENT_MODIFICATION
+                           ${SKIN_TEST_BOARD_PATH} ${cross_labels} DISCOVERY_TIMEOUT 60)
     endforeach()
   else()
-    gtest_discover_tests(${name} ${cross_properties} DISCOVERY_TIMEOUT 60)
+    gtest_discover_tests(${name} PROPERTIES ENVIRONMENT_MODIFICATION ${SKIN_TEST_BOARD_PATH}
+                         ${cross_labels} DISCOVERY_TIMEOUT 60)
   endif()
 endfunction()
 
@@ -55,4 +60,14 @@ endfunction()
 file(GLOB SKIN_TEST_FRAGMENTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)
 foreach(fragment ${SKIN_TEST_FRAGMENTS})
   include(${fragment})
+endforeach()
+
+# The same for the tests the fragments add with add_test (scripts, child processes), unless a
+# test names its own board path.
+get_directory_property(skin_plain_tests TESTS)
+foreach(t ${skin_plain_tests})
+  get_test_property(${t} ENVIRONMENT t_environment)
+  if(NOT t_environment MATCHES "SKIN_BOARD_PATH=")
+    set_property(TEST ${t} APPEND PROPERTY ENVIRONMENT_MODIFICATION ${SKIN_TEST_BOARD_PATH})
+  endif()
 endforeach()
