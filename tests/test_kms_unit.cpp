@@ -101,12 +101,15 @@ TEST(KmsUnitTest, ExecStartIsTheBinaryOfTheInstallPrefix) {
 }
 
 // Its own user, and the sandbox a KMS kiosk allows: /dev/dri, /dev/gpiochip* and the vendor GPU
-// nodes stay reachable, everything it writes is under its RuntimeDirectory.
+// nodes stay reachable, everything it writes is under its RuntimeDirectory, except the shader
+// caches, which must outlive a reboot (CacheDirectory, where skinrender and Mesa keep them).
 TEST(KmsUnitTest, RunsAsItsOwnUserInASandboxThatKeepsTheDevices) {
   const std::string unit = directives();
   for (const char* line : {"User=skin-es\n", "Group=skin-es\n", "NoNewPrivileges=yes\n",
                            "ProtectSystem=strict\n", "ProtectHome=yes\n", "PrivateTmp=yes\n",
-                           "RuntimeDirectory=skinrender\n", "CapabilityBoundingSet=\n"}) {
+                           "RuntimeDirectory=skinrender\n", "CacheDirectory=skinrender\n",
+                           "Environment=MESA_SHADER_CACHE_DIR=%C/skinrender\n",
+                           "CapabilityBoundingSet=\n"}) {
     EXPECT_NE(unit.find(std::string("\n") + line), std::string::npos) << line;
   }
   // A /dev without the GPU (PrivateDevices), or a device allow-list (DeviceAllow, ProtectClock
