@@ -193,13 +193,34 @@ std::string likelyMasterHolder(DrmApi& api) {
   return "";
 }
 
-void acquireDrmMaster(DrmApi& api, const KmsCard& card, int attempts) {
-  if (api.isMaster(card.fd)) return;
+namespace {
+
+// A kiosk without CAP_SYS_ADMIN (the packaged unit runs as its own user) can make an fd master
+// only if that fd was master before (Linux 5.10+): one opened while Plymouth or a display
+// manager held master never becomes master, however long the holder has been gone. An fd
+// opened when no process is master is master at once, so a fresh open is the way in.
+bool reopenAsMaster(DrmApi& api, KmsCard* card) {
+  int fd = -1;
+  if (api.open(card->path, &fd) != 0) return false;
+  if (!api.isMaster(fd)) {
+    api.close(fd);
+    return false;
+  }
+  api.close(card->fd);
+  card->fd = fd;
+  return true;
+}
+
+}  // namespace
+
+void acquireDrmMaster(DrmApi& api, KmsCard* card, int attempts) {
+  if (api.isMaster(card->fd)) return;
   int delay_ms = 250;
   int error = 0;
   for (int attempt = 0; attempt < attempts; ++attempt) {
-    error = api.setMaster(card.fd);
-    if (error == 0 || api.isMaster(card.fd)) return;
+    error = api.setMaster(card->fd);
+    if (error == 0 || api.isMaster(card->fd)) return;
+    if ((error == EACCES || error == EPERM) && reopenAsMaster(api, card)) return;
     if (attempt + 1 < attempts) {
       api.sleepMs(delay_ms);
       delay_ms *= 2;
@@ -207,7 +228,7 @@ void acquireDrmMaster(DrmApi& api, const KmsCard& card, int attempts) {
   }
   const std::string holder = likelyMasterHolder(api);
   throw KmsMasterError(
-      "--output kms: " + card.path + " (" + card.driver +
+      "--output kms: " + card->path + " (" + card->driver +
       "): another process holds DRM master (drmSetMaster: " + drmErrnoText(error) + ", " +
       std::to_string(attempts) + " tries); likely holder: " +
       (holder.empty() ? "unknown (a display manager, Plymouth or a compositor)" : holder) +

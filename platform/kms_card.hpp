@@ -78,8 +78,11 @@ KmsCard selectKmsCard(DrmApi& api, const KmsOutputSpec& spec,
                       const std::function<void(const std::string&)>& log);
 
 // Master on the chosen card: drmIsMaster right after open, else drmSetMaster, retried with
-// back-off (0.25 s doubling, `attempts` tries). Throws KmsMasterError naming the likely holder.
-void acquireDrmMaster(DrmApi& api, const KmsCard& card, int attempts = 6);
+// back-off (0.25 s doubling, `attempts` tries). When drmSetMaster is refused for permission
+// (EACCES/EPERM: no CAP_SYS_ADMIN, and the fd was opened while another process held master),
+// each try also opens the card afresh, which is master at once when the holder has gone, and
+// keeps that fd in `card`. Throws KmsMasterError naming the likely holder.
+void acquireDrmMaster(DrmApi& api, KmsCard* card, int attempts = 6);
 
 // The process that most likely holds master ("lightdm (a display manager)"), or "".
 std::string likelyMasterHolder(DrmApi& api);

@@ -105,7 +105,7 @@ class GbmKmsOutput final : public KmsOutput {
       systemdNotifyReady("waiting for a display");
       systemdNotifyWatchdog();
     });
-    acquireDrmMaster(*api_, card_);
+    acquireDrmMaster(*api_, &card_);
     scanout_ = std::make_unique<KmsScanout>(*api_, card_, log);
     createEgl(attempts);
   }

@@ -3,6 +3,7 @@
 // that board at first boot; each test says which card, connector and mode the kiosk takes.
 #include <gtest/gtest.h>
 
+#include <set>
 #include <string>
 #include <vector>
 
@@ -222,9 +223,9 @@ TEST(KmsCardTest, MasterHeldByADisplayManagerIsADistinctError) {
   FakeDrm drm(cards);
   drm.processes = {"systemd", "lightdm", "Xorg"};
   Log log;
-  const KmsCard card = selectKmsCard(drm, {}, log.sink());
+  KmsCard card = selectKmsCard(drm, {}, log.sink());
   try {
-    acquireDrmMaster(drm, card);
+    acquireDrmMaster(drm, &card);
     FAIL();
   } catch (const KmsMasterError& e) {
     const std::string what = e.what();
@@ -243,16 +244,55 @@ TEST(KmsCardTest, MasterReleasedDuringTheBackOffIsTaken) {
   cards[1].master_free_at_us = 600000;  // Plymouth quits
   FakeDrm drm(cards);
   Log log;
-  const KmsCard card = selectKmsCard(drm, {}, log.sink());
-  EXPECT_NO_THROW(acquireDrmMaster(drm, card));
+  KmsCard card = selectKmsCard(drm, {}, log.sink());
+  EXPECT_NO_THROW(acquireDrmMaster(drm, &card));
   EXPECT_EQ(drm.set_master_calls, 3) << "tries at 0, 0.25 and 0.75 s";
 }
 
 TEST(KmsCardTest, MasterOnOpenNeedsNoSetMaster) {
   FakeDrm drm(fake_drm::raspberryPi4());
   Log log;
-  acquireDrmMaster(drm, selectKmsCard(drm, {}, log.sink()));
+  KmsCard card = selectKmsCard(drm, {}, log.sink());
+  acquireDrmMaster(drm, &card);
   EXPECT_EQ(drm.set_master_calls, 0);
+}
+
+// The packaged unit runs as skin-es, without CAP_SYS_ADMIN: the card opened while Plymouth
+// held master can never be made master; once Plymouth quits, a fresh open is master.
+TEST(KmsCardTest, UnprivilegedKioskReopensTheCardOnceTheSplashHasGone) {
+  std::vector<fake_drm::Card> cards = fake_drm::raspberryPi4();
+  cards[1].master_on_open = false;
+  cards[1].unprivileged = true;
+  cards[1].master_free_at_us = 600000;  // Plymouth quits
+  FakeDrm drm(cards);
+  Log log;
+  KmsCard card = selectKmsCard(drm, {}, log.sink());
+  const int first_fd = card.fd;
+  EXPECT_NO_THROW(acquireDrmMaster(drm, &card));
+  EXPECT_NE(card.fd, first_fd) << "the card was opened afresh";
+  EXPECT_TRUE(drm.isMaster(card.fd));
+  EXPECT_EQ(drm.open_fds, (std::set<int>{card.fd})) << "the old fd is closed, no other is open";
+  EXPECT_EQ(drm.set_master_calls, 3) << "tries at 0, 0.25 and 0.75 s";
+}
+
+TEST(KmsCardTest, UnprivilegedKioskWhoseHolderStaysFailsWithoutLeakingFds) {
+  std::vector<fake_drm::Card> cards = fake_drm::raspberryPi4();
+  cards[1].master_on_open = false;
+  cards[1].unprivileged = true;
+  FakeDrm drm(cards);
+  drm.processes = {"systemd", "plymouthd"};
+  Log log;
+  KmsCard card = selectKmsCard(drm, {}, log.sink());
+  const int first_fd = card.fd;
+  try {
+    acquireDrmMaster(drm, &card);
+    FAIL();
+  } catch (const KmsMasterError& e) {
+    EXPECT_NE(std::string(e.what()).find("(drmSetMaster: EACCES"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(card.fd, first_fd);
+  EXPECT_EQ(drm.open_fds, (std::set<int>{first_fd}))
+      << "each fresh open that was not master is closed";
 }
 
 }  // namespace

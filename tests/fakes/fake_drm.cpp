@@ -192,6 +192,10 @@ int FakeDrm::open(const std::string& path, int* fd) {
   if (card->open_errno != 0) return card->open_errno;
   *fd = next_fd_++;
   fd_paths_[*fd] = path;
+  if (card->unprivileged && (card->master_on_open ||
+                             (card->master_free_at_us >= 0 && now_us >= card->master_free_at_us))) {
+    master_fds_.insert(*fd);
+  }
   open_fds.insert(*fd);
   opened.push_back(path);
   return 0;
@@ -200,6 +204,7 @@ int FakeDrm::open(const std::string& path, int* fd) {
 void FakeDrm::close(int fd) {
   open_fds.erase(fd);
   fd_paths_.erase(fd);
+  master_fds_.erase(fd);
 }
 
 std::string FakeDrm::driverName(int fd) {
@@ -210,6 +215,7 @@ std::string FakeDrm::driverName(int fd) {
 bool FakeDrm::isMaster(int fd) {
   Card* card = cardOf(fd);
   if (card == nullptr) return false;
+  if (card->unprivileged) return master_fds_.count(fd) > 0;
   return card->master_on_open || (card->master_free_at_us >= 0 &&
                                   now_us >= card->master_free_at_us && set_master_calls > 0);
 }
@@ -218,6 +224,7 @@ int FakeDrm::setMaster(int fd) {
   ++set_master_calls;
   Card* card = cardOf(fd);
   if (card == nullptr) return EBADF;
+  if (card->unprivileged) return master_fds_.count(fd) ? 0 : EACCES;
   if (card->master_on_open) return 0;
   if (card->master_free_at_us >= 0 && now_us >= card->master_free_at_us) return 0;
   return card->set_master_errno;

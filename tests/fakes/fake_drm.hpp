@@ -35,6 +35,10 @@ struct Card {
   bool master_on_open = true;           // false: another process holds master
   int set_master_errno = EBUSY;         // what drmSetMaster returns while master is held
   std::int64_t master_free_at_us = -1;  // the holder lets go at this time (-1: never)
+  // The kiosk runs as its own user (no CAP_SYS_ADMIN), as the packaged unit does: since Linux
+  // 5.10 drmSetMaster then fails with EACCES on an fd that was never master, even once the
+  // holder has gone, while a fresh open with no master is master at once.
+  bool unprivileged = false;
   int set_crtc_errno = 0;
   int page_flip_errno = 0;
   bool modifiers = true;  // DRM_CAP_ADDFB2_MODIFIERS
@@ -131,6 +135,7 @@ class FakeDrm final : public skin::DrmApi {
 
   std::vector<Hotplug> hotplugs_;
   std::map<int, std::string> fd_paths_;
+  std::set<int> master_fds_;  // unprivileged cards: the fds that were master when opened
   int next_fd_ = 100;
   std::uint32_t next_fb_ = 500;
   int refresh_hz_ = 60;
