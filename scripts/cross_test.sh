@@ -142,10 +142,14 @@ native_skinrender() {
 # the two differ per channel in 8-bit steps. llvmpipe's code differs between the two machines
 # (128- against 256-bit vectors, fused multiply-adds), so they are not bit-equal: measured on
 # Debian 12 / Mesa 22.3.6, max 2 and mean 0.09 steps; more than 4 or 0.25 fails.
-# Small maps and no MSAA: the preset's 2048² shadow maps with 4x MSAA take minutes under qemu
-# (and crashed there once, see the report of issue 17 item 4); these take about 30 CPU seconds.
-render_args=(render --platform egl --size 160x120 --frames 1 --lightmap 256 --shadow-map 256
-             --msaa 1)
+# The preset's own maps (medium: 2048² shadow maps, a 1024² light map) but no MSAA: under
+# qemu-aarch64 7.2, the target's llvmpipe (Mesa 22.3.6) crashes with SIGSEGV inside its JIT'd
+# fragment code whenever it draws into a multisampled renderbuffer (llvmpipe has only 4x). Not
+# ours: a 100-line GLES program with nothing of skin-es (EGL surfaceless, a 4x RGBA8 + depth
+# renderbuffer, one triangle, a resolve blit) crashes at the same call site in swrast_dri.so, with
+# LP_NUM_THREADS=0 too and under -cpu cortex-a72; the same program and skinrender's 4x frame run
+# natively; softpipe has no MSAA to compare. Every other setting of the preset renders here.
+render_args=(render --platform egl --size 160x120 --frames 1 --msaa 1)
 render_compare() {
   local native out="$dir/cross_render"
   mkdir -p "$out"

@@ -25,7 +25,16 @@ if [ "$mode" = "--sanitize" ]; then
   # the whole suite is mostly the driver's. --lsan-soak checks leaks where they matter, with
   # the driver's leaks suppressed by library. The canary needs leak detection, so it is skipped here.
   export ASAN_OPTIONS=detect_leaks=0:abort_on_error=1
-  select=(-E '^(egl|osmesa)\.LsanCanary\.')
+  # Every test runs under the sanitizers once. The heaviest GL suites (whole-head renders of every
+  # board and preset, the bench, the extremes) run on EGL only: on OSMesa they drive the same C++
+  # through the same passes, and the OSMesa-specific code (context, capabilities, the GL 4.5 core
+  # paths, the kiosk loop, the API) keeps its tests here. The CPU reference's convergence study is
+  # left to the main run (ReferenceRenderer and ReferenceCommand cover that code here). This
+  # keeps about 5 minutes of CI for the cross builds; `ctest --test-dir build-asan` runs all.
+  osmesa_heavy='EveryShippedBoard|BenchAccuracy|BenchRun|BenchSweep|PresetSwitchTest|'
+  osmesa_heavy+='PreintegratedSphereTest|WholeFrameTest|TemporalStability|ExtremesTest|'
+  osmesa_heavy+='AmbientFinalPassTest'
+  select=(-E "^((egl|osmesa)\.LsanCanary\.|osmesa\.($osmesa_heavy)[./]|ReferenceConvergence\.)")
 elif [ "$mode" = "--lsan-soak" ]; then
   # tests/lsan_mesa.supp names only Mesa's libraries. The LsanCanary tests fail the step when
   # leak detection is off or the suppressions would hide a leak from our code.
