@@ -196,7 +196,7 @@ std::string likelyMasterHolder(DrmApi& api) {
 namespace {
 
 // A kiosk without CAP_SYS_ADMIN (the packaged unit runs as its own user) can make an fd master
-// only if that fd was master before (Linux 5.10+): one opened while Plymouth or a display
+// only if that fd was master before (Linux 5.8+): one opened while Plymouth or a display
 // manager held master never becomes master, however long the holder has been gone. An fd
 // opened when no process is master is master at once, so a fresh open is the way in.
 bool reopenAsMaster(DrmApi& api, KmsCard* card) {

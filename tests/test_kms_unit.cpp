@@ -105,11 +105,11 @@ TEST(KmsUnitTest, ExecStartIsTheBinaryOfTheInstallPrefix) {
 // caches, which must outlive a reboot (CacheDirectory, where skinrender and Mesa keep them).
 TEST(KmsUnitTest, RunsAsItsOwnUserInASandboxThatKeepsTheDevices) {
   const std::string unit = directives();
-  for (const char* line : {"User=skin-es\n", "Group=skin-es\n", "NoNewPrivileges=yes\n",
-                           "ProtectSystem=strict\n", "ProtectHome=yes\n", "PrivateTmp=yes\n",
-                           "RuntimeDirectory=skinrender\n", "CacheDirectory=skinrender\n",
-                           "Environment=MESA_SHADER_CACHE_DIR=%C/skinrender\n",
-                           "CapabilityBoundingSet=\n"}) {
+  for (const char* line :
+       {"User=skin-es\n", "Group=skin-es\n", "NoNewPrivileges=yes\n", "ProtectSystem=strict\n",
+        "ProtectHome=yes\n", "PrivateTmp=yes\n", "RuntimeDirectory=skinrender\n",
+        "CacheDirectory=skinrender\n", "Environment=MESA_SHADER_CACHE_DIR=%C/skinrender\n",
+        "CapabilityBoundingSet=\n"}) {
     EXPECT_NE(unit.find(std::string("\n") + line), std::string::npos) << line;
   }
   // A /dev without the GPU (PrivateDevices), or a device allow-list (DeviceAllow, ProtectClock

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 
 namespace skin {
 
@@ -64,25 +65,21 @@ namespace {
 // Whether the triangle's own plane (the side its vertex normals point to) faces the camera by
 // more than `keep_above` at one of its corners: the cull pass keeps such texels (cull.frag), as
 // the final pass shows a triangle by its plane even where its smooth normals face away.
-bool planeCanFaceCamera(const Mesh& mesh, const MeshPlacement& placement,
-                        const glm::vec3& camera_position_head, float keep_above, std::uint32_t a,
-                        std::uint32_t b, std::uint32_t c) {
-  const std::uint32_t corners[3] = {a, b, c};
-  glm::vec3 p[3];
-  glm::vec3 normal_sum(0.0f);
-  for (int k = 0; k < 3; ++k) {
-    p[k] = glm::vec3(placement.object_to_head * glm::vec4(mesh.positions[corners[k]], 1.0f));
-    const glm::vec3 normal =
-        corners[k] < mesh.normals.size() ? mesh.normals[corners[k]] : glm::vec3(0, 0, 1);
-    normal_sum += placement.normal_matrix * normal;
-  }
-  glm::vec3 plane = glm::cross(p[1] - p[0], p[2] - p[0]);
+// Positions, normals (unnormalized) and unit view directions are the head-frame ones select()
+// computed per vertex.
+bool planeCanFaceCamera(const std::vector<glm::vec3>& position_head,
+                        const std::vector<glm::vec3>& normal_head,
+                        const std::vector<glm::vec3>& to_camera, float keep_above,
+                        const std::uint32_t (&corners)[3]) {
+  const glm::vec3& p0 = position_head[corners[0]];
+  glm::vec3 plane = glm::cross(position_head[corners[1]] - p0, position_head[corners[2]] - p0);
+  const glm::vec3 normal_sum =
+      normal_head[corners[0]] + normal_head[corners[1]] + normal_head[corners[2]];
   if (glm::dot(plane, normal_sum) < 0.0f) plane = -plane;
   const float length = glm::length(plane);
   if (!(length > 0.0f)) return false;  // degenerate: no texels
-  for (const glm::vec3& corner : p) {
-    const float cosine = glm::dot(plane / length, glm::normalize(camera_position_head - corner));
-    if (cosine > keep_above) return true;
+  for (std::uint32_t corner : corners) {
+    if (glm::dot(plane / length, to_camera[corner]) > keep_above) return true;
   }
   return false;
 }
@@ -95,21 +92,25 @@ const std::vector<std::uint32_t>& FacingTriangleSelector::select(
   const float keep_above = -cull_margin - kFacingSlack;
   const std::size_t n = mesh.positions.size();
   vertex_facing_.assign(n, 1);
+  position_head_.resize(n);
+  normal_head_.resize(n);
+  to_camera_.resize(n);
   for (std::size_t v = 0; v < n; ++v) {
     const glm::vec3 normal = v < mesh.normals.size() ? mesh.normals[v] : glm::vec3(0, 0, 1);
-    const glm::vec3 nn = glm::normalize(placement.normal_matrix * normal);
-    const glm::vec3 p = glm::vec3(placement.object_to_head * glm::vec4(mesh.positions[v], 1.0f));
-    const float cosine = glm::dot(nn, glm::normalize(camera_position_head - p));
+    normal_head_[v] = placement.normal_matrix * normal;
+    position_head_[v] = glm::vec3(placement.object_to_head * glm::vec4(mesh.positions[v], 1.0f));
+    to_camera_[v] = glm::normalize(camera_position_head - position_head_[v]);
+    const float cosine = glm::dot(glm::normalize(normal_head_[v]), to_camera_[v]);
     vertex_facing_[v] = !(cosine <= keep_above);  // NaN stays in: the texels decide
     if (v < thin.size() && thin[v]) vertex_facing_[v] = 1;
   }
   indices_.clear();
   for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
-    const std::uint32_t a = mesh.indices[t], b = mesh.indices[t + 1], c = mesh.indices[t + 2];
-    if (a >= n || b >= n || c >= n) continue;  // never index past the mesh
-    if (vertex_facing_[a] || vertex_facing_[b] || vertex_facing_[c] ||
-        planeCanFaceCamera(mesh, placement, camera_position_head, keep_above, a, b, c)) {
-      indices_.insert(indices_.end(), {a, b, c});
+    const std::uint32_t corners[3] = {mesh.indices[t], mesh.indices[t + 1], mesh.indices[t + 2]};
+    if (corners[0] >= n || corners[1] >= n || corners[2] >= n) continue;  // never past the mesh
+    if (vertex_facing_[corners[0]] || vertex_facing_[corners[1]] || vertex_facing_[corners[2]] ||
+        planeCanFaceCamera(position_head_, normal_head_, to_camera_, keep_above, corners)) {
+      indices_.insert(indices_.end(), std::begin(corners), std::end(corners));
     }
   }
   return indices_;

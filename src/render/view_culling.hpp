@@ -67,6 +67,10 @@ class FacingTriangleSelector {
 
  private:
   std::vector<char> vertex_facing_;
+  // Per vertex, head frame: position, normal (unnormalized), unit direction to the camera.
+  std::vector<glm::vec3> position_head_;
+  std::vector<glm::vec3> normal_head_;
+  std::vector<glm::vec3> to_camera_;
   std::vector<std::uint32_t> indices_;
 };
 
